@@ -53,6 +53,15 @@ add_library(shoal_control
 target_include_directories(shoal_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shoal_control PUBLIC shoal_vehicle shoal_guidance PRIVATE yaml-cpp fmt::fmt)
 
+# Certified gains (issue 5): comparison systems, synthesis, Monte Carlo verification.
+add_library(shoal_design
+  design/uncertainty.cpp
+  design/comparison.cpp
+  design/laws.cpp
+)
+target_include_directories(shoal_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shoal_design PUBLIC shoal_control PRIVATE yaml-cpp fmt::fmt)
+
 # Per-AUV discrete-event executive: supervisors at run time, messages, decisions.
 add_library(shoal_mission
   mission/supervisor.cpp

@@ -1,0 +1,37 @@
+# The uncertainty the shipped gains are certified for (issue 5): +-5 % on mass
+# and inertia, +-20 % on every hydrodynamic derivative, the measurement errors
+# of docs/control.md, the nominal speed range and the paper's curvature bound.
+# Every number is a design input; the paper gives none of them.
+coefficients:
+  m: 0.05
+  Iz: 0.05
+  X_udot: 0.2
+  Y_vdot: 0.2
+  N_rdot: 0.2
+  X_uu: 0.2
+  X_vv: 0.2
+  Y_uv: 0.2
+  Y_r: 0.2
+  Y_vv: 0.2
+  N_uv: 0.2
+  N_vv: 0.2
+  N_ur: 0.2
+speed: [1.0, 2.0]        # m/s, nominal speed range u_d
+curvature: 0.12          # 1/m, the paper's bound on planned paths
+leader_curvature: 0      # 1/m, formation is kept on straight lanes (turns are gathering)
+measurement:             # the simulation's bounds (docs/control.md)
+  s1: 0.05
+  y1: 0.05
+  psi: 0.005
+  du: 0.01
+  dr: 0.002
+  distance: 0.02
+  bearing: 0.003
+gathering:               # initial offset from the slot, m
+  along: 60
+  across: 40
+avoidance_geometry: [0.3, 0.8]   # -d(s)/d(u_f - u_l): cos of the line of sight to the leader (0.51 at the slot)
+side_slip:               # ASSUMED, not proven by the certificate; `shoal design verify` measures them
+  rate: 0.02             # |beta'|, rad/s
+  acceleration: 0.02     # |beta''|, rad/s^2
+  estimate_error: 0.02   # |beta'' - estimate| in the path-following feedforward, rad/s^2

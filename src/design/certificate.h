@@ -1,0 +1,53 @@
+#pragma once
+// A robustness certificate for one sampled-data control law (paper Sec. II.E).
+//
+// The law's error dynamics over one control period, linearized at the nominal
+// motion and discretized exactly (zero-order hold), read
+//     e_k+1 = A(p) e_k + E(p) n_k + w_k,
+// with p the uncertain parameters (vertices of their box), n_k the measurement
+// errors and w_k everything the linear part leaves out (model mismatch under
+// the feedforward, nonlinear remainder, the leader's motion), bounded over
+// the region considered. With V(e) = |T e| taken block-wise (blocks of one
+// real mode, one complex pair, or one subsystem's quadratic Lyapunov
+// function; Euclidean norm inside a block),
+//     V_k+1 <= M V_k + c,  M = max over the box of |T A T^-1| >= 0,
+// and rho(M) < 1 gives the absorbing set V <= (I - M)^-1 c: a guaranteed
+// bound on every error variable (docs/design.md).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace shoal::design {
+
+enum class Law { path_following, formation, avoidance, gathering };
+const char* law_name(Law law);
+bool parse_law(const std::string& name, Law* law);
+
+struct LawCertificate {
+  Law law = Law::path_following;
+  std::vector<std::string> states;  // coordinates of e (model order)
+  std::vector<int> blocks;          // sizes of the blocks of V, summing to states.size()
+  Eigen::MatrixXd T;                // V = |T e| block-wise
+  Eigen::MatrixXd M;                // comparison matrix, blocks x blocks, >= 0
+  Eigen::VectorXd c;                // comparison offset, one per block
+  double rho = 0;                   // spectral radius of M
+  Eigen::VectorXd absorbing;        // V bound, (I - M)^-1 c (one per block)
+  Eigen::VectorXd bounds;           // |e_i| <= bounds(i), one per state
+  // The largest feedback magnitude on the absorbing set, measurement errors
+  // included, as a share of its saturation level (< 1: saturation inactive).
+  double force_share = 0, torque_share = 0;
+  // Gathering only: periods after which the comparison system is inside the
+  // keeping law's admissible set, from the uncertainty file's initial set.
+  int periods = 0;
+  bool valid = false;
+  std::string reason;  // why not valid
+
+  // The certified bound on the state named `name` (throws if not a state).
+  double bound(const std::string& name) const;
+  // A point on the edge of the absorbing set (every block at its bound, the
+  // direction inside each 2-block given by `angles`, one per block), in e.
+  Eigen::VectorXd edge_point(const std::vector<double>& angles) const;
+};
+
+}  // namespace shoal::design

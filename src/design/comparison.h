@@ -1,0 +1,65 @@
+#pragma once
+// The generic part of a certificate: from a law's parametrized one-period
+// model to the comparison system V_k+1 <= M V_k + c and its absorbing set.
+// The law files (laws.h) build the models; nothing here knows a vehicle.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "design/certificate.h"
+#include "design/uncertainty.h"
+
+namespace shoal::design {
+
+// e_k+1 = A(p) e_k + E(p) n_k + w_k over one period. Every entry of A and E
+// must be multilinear in p (degree at most one in each parameter): then the
+// largest block norm of T A(p) T^-1 over the box is reached at a vertex
+// (a norm of an affine function of one parameter is convex in it), so the
+// maximum over the 2^np vertices is the maximum over the box.
+struct SampledModel {
+  Law law = Law::path_following;
+  std::vector<std::string> states;
+  std::vector<std::string> param_names;
+  std::vector<Interval> params;
+  std::vector<double> nominal;                  // where T is taken
+  std::function<void(const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E)> step;
+  Eigen::VectorXd noise;                        // |n_j| <= noise(j)
+  // w: a bound on |w_k| per state, valid whenever |e_k,i| <= e_bound(i).
+  // It may report that the region leaves the model's validity by returning
+  // a vector with a non-finite entry.
+  std::function<Eigen::VectorXd(const Eigen::VectorXd& e_bound)> remainder;
+  // Feedback terms (force, torque) as rows over e and n, and their levels.
+  Eigen::RowVectorXd force_row, torque_row, force_noise, torque_noise;
+  double force_sat = 0, torque_sat = 0;
+  // Sizes of the loop's subsystems (contiguous state ranges), each of which
+  // may get one quadratic Lyapunov function as its block of V.
+  std::vector<int> subsystems;
+  // Nested saturations that must stay inactive: (state index, level).
+  std::vector<std::pair<int, double>> limits;
+};
+
+// T from the nominal A, three ways: its real modal form (one block per real
+// eigenvalue, one per complex pair), one quadratic Lyapunov function per
+// subsystem, the error coordinates themselves; then M, c and the absorbing
+// set by the monotone fixed point b = (I - M)^-1 c(b). The valid certificate
+// with the smallest bounds is kept.
+LawCertificate certify(const SampledModel& model);
+// The same with a given T and blocks (re-verification of a stored certificate).
+LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T, const std::vector<int>& blocks);
+
+// Spectral radius of a small square matrix.
+double spectral_radius(const Eigen::MatrixXd& M);
+
+// Exact zero-order-hold discretization over tau of x' = A0 x + B0 u with A0
+// nilpotent (the error chains of every law): Phi = sum A0^m tau^m / m!,
+// Gamma = sum A0^m B0 tau^(m+1) / (m+1)!.
+void discretize_nilpotent(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& B0, double tau, Eigen::MatrixXd& Phi,
+                          Eigen::MatrixXd& Gamma);
+// An entry-wise bound on the integral over one period of |Phi(h - tau)|, for
+// |A0| an entry-wise bound on A0 over the box: how much a continuous
+// remainder bounded by w moves each state in one period.
+Eigen::MatrixXd abs_integral(const Eigen::MatrixXd& A0_abs, double h);
+
+}  // namespace shoal::design

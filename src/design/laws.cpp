@@ -1,0 +1,533 @@
+#include "design/laws.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "control/formation.h"
+
+namespace shoal::design {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double half_width(const UncertaintyBox& b, double vehicle::Params::*f) {
+  return std::max(std::abs(b.nominal.*f - b.lo.*f), std::abs(b.hi.*f - b.nominal.*f));
+}
+
+// What the box says about the quantities the models need.
+struct BoxTerms {
+  Interval a_u, a_r;                // 1 / m_u, 1 / m_r
+  double m_r_nominal = 0;
+  double m_ur_max = 0, yuv_min = 0;  // sway: |v| <= m_ur r / |Y_uv| (needs Y_uv < 0)
+  double dX_uu = 0, dX_vv = 0, dN_uv = 0, dN_vv = 0, dN_ur = 0;
+  bool sway_stable = false;
+
+  explicit BoxTerms(const UncertaintyBox& b) {
+    using P = vehicle::Params;
+    const double mu_lo = b.lo.m - b.hi.X_udot, mu_hi = b.hi.m - b.lo.X_udot;
+    const double mr_lo = b.lo.Iz - b.hi.N_rdot, mr_hi = b.hi.Iz - b.lo.N_rdot;
+    a_u = {1 / mu_hi, 1 / mu_lo};
+    a_r = {1 / mr_hi, 1 / mr_lo};
+    m_r_nominal = b.nominal.m_r();
+    m_ur_max = b.hi.m - b.lo.Y_r;
+    sway_stable = b.hi.Y_uv < 0;
+    yuv_min = std::abs(b.hi.Y_uv);
+    dX_uu = half_width(b, &P::X_uu);
+    dX_vv = half_width(b, &P::X_vv);
+    dN_uv = half_width(b, &P::N_uv);
+    dN_vv = half_width(b, &P::N_vv);
+    dN_ur = half_width(b, &P::N_ur);
+  }
+  // Largest |1 - a_r m_r,nominal|: the share of beta'' the feedforward misses
+  // when the true yaw inertia differs from the model's.
+  double inertia_mismatch() const {
+    return std::max(std::abs(1 - a_r.lo * m_r_nominal), std::abs(1 - a_r.hi * m_r_nominal));
+  }
+  // Sway bound from the yaw-rate bound: with Y_uv < 0 the sway equation
+  // m_v v' = -m_ur u r + Y_uv u v + Y_v|v| v|v| keeps |v| <= m_ur r / |Y_uv|.
+  double sway(double r_bound) const { return sway_stable ? m_ur_max * r_bound / yuv_min : kInf; }
+  // Model mismatch left by the feedforward (|d_nominal - d_true|).
+  double surge_mismatch(double u, double v) const { return dX_uu * u * u + dX_vv * v * v; }
+  double yaw_mismatch(double u, double v, double r) const { return dN_uv * u * v + dN_vv * v * v + dN_ur * u * r; }
+};
+
+Eigen::VectorXd invalid(Eigen::Index n) { return Eigen::VectorXd::Constant(n, kInf); }
+
+// The yaw chain of path following, (y1, psi, dr): y1' = V psi, psi' = dr,
+// dr' = a_r G; placed at `at` in A (and E for the measurement errors).
+void yaw_chain(double h, double V, double a_r, const control::PathFollowingGains& k, Eigen::Index at,
+               Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+  Eigen::MatrixXd A0 = Eigen::MatrixXd::Zero(3, 3), B0 = Eigen::MatrixXd::Zero(3, 1), Phi, Gam;
+  A0(0, 1) = V;
+  A0(1, 2) = 1;
+  B0(2, 0) = a_r;
+  discretize_nilpotent(A0, B0, h, Phi, Gam);
+  Eigen::RowVector3d K(k.k3, k.k4, k.k5);
+  A.block(at, at, 3, 3) = Phi + Gam * K;
+  E.block(at, at, 3, 3) = Gam * K;
+}
+
+// Bounds over one period of the intra-period quantities path following
+// needs, from the bounds at the samples (a monotone fixed point: each
+// quantity's bound feeds the others').
+struct PathEnvelope {
+  double du = 0, dr = 0, psi = 0, y1 = 0, s1 = 0;  // intra-period bounds
+  double u_lo = 0, u_hi = 0, r = 0, v = 0, vt = 0;
+  double surge = 0, yaw = 0;                       // mismatch forces
+  bool ok = false;
+};
+
+PathEnvelope path_envelope(const BoxTerms& t, const UncertaintyBox& b, double h, double curvature, double F,
+                           double G, const Eigen::VectorXd& e, int i_s1, int i_du, int i_y1, int i_psi, int i_dr) {
+  PathEnvelope p;
+  p.du = e(i_du), p.dr = e(i_dr), p.psi = e(i_psi), p.y1 = e(i_y1), p.s1 = e(i_s1);
+  for (int it = 0; it < 200; ++it) {
+    const PathEnvelope q = p;
+    p.u_lo = b.speed.lo - p.du;
+    p.u_hi = b.speed.hi + p.du;
+    if (p.u_lo <= 0.1) return p;
+    p.r = p.dr + curvature * b.speed.hi + b.side_slip_rate;
+    p.v = t.sway(p.r);
+    if (!std::isfinite(p.v)) return p;
+    p.vt = std::hypot(p.u_hi, p.v);
+    p.surge = t.surge_mismatch(p.u_hi, p.v);
+    p.yaw = t.yaw_mismatch(p.u_hi, p.v, p.r);
+    p.du = e(i_du) + h * t.a_u.hi * (F + p.surge);
+    p.dr = e(i_dr) + h * (t.a_r.hi * (G + p.yaw) + t.inertia_mismatch() * b.side_slip_acceleration +
+                          t.a_r.hi * t.m_r_nominal * b.side_slip_estimate_error);
+    p.psi = e(i_psi) + h * p.dr;
+    p.y1 = e(i_y1) + h * (p.vt * p.psi + curvature * b.speed.hi * p.s1);
+    p.s1 = e(i_s1) + h * (p.du + p.v * p.v / (2 * p.u_lo) + curvature * b.speed.hi * p.y1);
+    if (std::abs(q.du - p.du) + std::abs(q.dr - p.dr) + std::abs(q.y1 - p.y1) + std::abs(q.s1 - p.s1) < 1e-13) {
+      p.ok = p.psi < 0.5;  // the small-angle remainders below assume it
+      return p;
+    }
+    if (p.du > 1e3 || p.dr > 1e3) return p;
+  }
+  return p;
+}
+
+}  // namespace
+
+SampledModel path_following_model(const control::Gains& g, const UncertaintyBox& box) {
+  SampledModel m;
+  m.law = Law::path_following;
+  m.states = {"s1", "du", "y1", "psi", "dr"};
+  const BoxTerms t(box);
+  m.param_names = {"a_u", "a_r", "speed", "curvature"};
+  m.params = {t.a_u, t.a_r, box.speed, {-box.curvature, box.curvature}};
+  m.nominal = {1 / box.nominal.m_u(), 1 / box.nominal.m_r(), box.speed.mid(), 0.0};
+  const double h = g.h;
+  const control::PathFollowingGains k = g.path_following;
+  m.step = [h, k](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+    const double a_u = p[0], a_r = p[1], V = p[2], c = p[3];
+    A = Eigen::MatrixXd::Zero(5, 5);
+    E = Eigen::MatrixXd::Zero(5, 5);
+    // Surge chain (s1, du): s1' = du, du' = a_u F, F = k1 s1 + k2 du.
+    const Eigen::Vector2d Gam(a_u * h * h / 2, a_u * h);
+    const Eigen::RowVector2d K(k.k1, k.k2);
+    A.block(0, 0, 2, 2) << 1, h, 0, 1;
+    A.block(0, 0, 2, 2) += Gam * K;
+    E.block(0, 0, 2, 2) = Gam * K;
+    yaw_chain(h, V, a_r, k, 2, A, E);
+    // The Serret-Frenet frame turns with the target: s1' += c u_d y1,
+    // y1' -= c u_d s1, frozen over the period (the variation is in w).
+    A(0, 2) += h * c * V;
+    A(2, 0) -= h * c * V;
+  };
+  const MeasurementBounds& n = box.measurement;
+  m.noise = Eigen::VectorXd(5);
+  m.noise << n.s1, n.du, n.y1, n.psi, n.dr;
+  m.force_row = Eigen::RowVectorXd::Zero(5);
+  m.force_row << k.k1, k.k2, 0, 0, 0;
+  m.force_noise = m.force_row;
+  m.torque_row = Eigen::RowVectorXd::Zero(5);
+  m.torque_row << 0, 0, k.k3, k.k4, k.k5;
+  m.torque_noise = m.torque_row;
+  m.force_sat = g.saturation.force;
+  m.torque_sat = g.saturation.torque;
+  m.limits = {{0, k.s1_limit}, {2, k.y1_limit}};
+  m.subsystems = {2, 3};
+  const Eigen::VectorXd noise = m.noise;
+  const control::Saturation sat = g.saturation;
+  m.remainder = [t, box, h, k, noise, sat](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+    const double F = std::min(sat.force, std::abs(k.k1) * (e(0) + noise(0)) + std::abs(k.k2) * (e(1) + noise(1)));
+    const double G = std::min(sat.torque, std::abs(k.k3) * (e(2) + noise(2)) + std::abs(k.k4) * (e(3) + noise(3)) +
+                                              std::abs(k.k5) * (e(4) + noise(4)));
+    const PathEnvelope p = path_envelope(t, box, h, box.curvature, F, G, e, 0, 1, 2, 3, 4);
+    if (!p.ok) return invalid(5);
+    const double cV = box.curvature * box.speed.hi;
+    Eigen::VectorXd w(5);
+    // s1' - du - c u_d y1_k = (v_t - u) + v_t (cos psi - 1) + c u_d (y1 - y1_k)
+    w(0) = p.v * p.v / (2 * p.u_lo) + p.vt * p.psi * p.psi / 2 + cV * (p.y1 - e(2));
+    // du' - a_u F = a_u (d_u,nominal - d_u)
+    w(1) = t.a_u.hi * p.surge;
+    // y1' - u_d psi + c u_d s1_k = (v_t - u_d) sin psi + u_d (sin psi - psi) - c u_d (s1 - s1_k)
+    w(2) = (p.du + p.v * p.v / (2 * p.u_lo)) * p.psi + p.u_hi * std::pow(p.psi, 3) / 6 + cV * (p.s1 - e(0));
+    w(3) = 0;
+    // dr' - a_r G: drag mismatch, beta'' the inertia mismatch leaves, the estimate's error
+    w(4) = t.a_r.hi * p.yaw + t.inertia_mismatch() * box.side_slip_acceleration +
+           t.a_r.hi * t.m_r_nominal * box.side_slip_estimate_error;
+    Eigen::MatrixXd A0 = Eigen::MatrixXd::Zero(5, 5);
+    A0(0, 1) = 1;
+    A0(2, 3) = p.vt;
+    A0(3, 4) = 1;
+    return abs_integral(A0, h) * w;
+  };
+  return m;
+}
+
+SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& leader) {
+  SampledModel m;
+  m.law = Law::avoidance;
+  // du here is the speed relative to the leader's, u - u_l.
+  m.states = {"s1", "du", "ds", "y1", "psi", "dr"};
+  const BoxTerms t(box);
+  m.param_names = {"a_u", "a_r", "speed", "geometry"};
+  m.params = {t.a_u, t.a_r, box.speed, box.avoidance_geometry};
+  m.nominal = {1 / box.nominal.m_u(), 1 / box.nominal.m_r(), box.speed.mid(), box.avoidance_geometry.mid()};
+  const double h = g.h, gamma = g.gathering.speed_gain;
+  const control::PathFollowingGains k = g.path_following;
+  // Surge feedback over (s1, du, ds): the law's du is u minus the target
+  // speed u_l + gamma ds, so F = k1 s1 + k2 (du - gamma ds) + k6 ds.
+  const Eigen::RowVector3d K(k.k1, k.k2, k.k6 - k.k2 * gamma);
+  m.step = [h, k, K, gamma](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+    const double a_u = p[0], a_r = p[1], V = p[2], geo = p[3];
+    A = Eigen::MatrixXd::Zero(6, 6);
+    E = Eigen::MatrixXd::Zero(6, 6);
+    // The target advances h (u_l + gamma ds_k); ds' = -geo (u - u_l).
+    Eigen::Matrix3d Phi;
+    Phi << 1, h, -h * gamma, 0, 1, 0, 0, -geo * h, 1;
+    const Eigen::Vector3d Gam(a_u * h * h / 2, a_u * h, -geo * a_u * h * h / 2);
+    A.block(0, 0, 3, 3) = Phi + Gam * K;
+    // Measurement errors of s1, the law's du and the distance; the measured
+    // distance also sets the target's advance.
+    E.block(0, 0, 3, 3) = Gam * K;
+    E(0, 2) -= h * gamma;
+    yaw_chain(h, V, a_r, k, 3, A, E);
+  };
+  const MeasurementBounds& n = box.measurement;
+  m.noise = Eigen::VectorXd(6);
+  m.noise << n.s1, n.du, n.distance, n.y1, n.psi, n.dr;
+  m.force_row = Eigen::RowVectorXd::Zero(6);
+  m.force_row << K(0), K(1), K(2), 0, 0, 0;
+  m.force_noise = Eigen::RowVectorXd::Zero(6);
+  m.force_noise << k.k1, k.k2, K(2), 0, 0, 0;
+  m.torque_row = Eigen::RowVectorXd::Zero(6);
+  m.torque_row << 0, 0, 0, k.k3, k.k4, k.k5;
+  m.torque_noise = m.torque_row;
+  m.force_sat = g.saturation.force;
+  m.torque_sat = g.saturation.torque;
+  // Inside the certified set: no nested saturation, no speed clamp.
+  m.limits = {{0, k.s1_limit}, {2, std::min(k.ds_limit, g.gathering.max_extra_speed / std::max(gamma, 1e-9))},
+              {3, k.y1_limit}};
+  m.subsystems = {3, 3};
+  const Eigen::VectorXd noise = m.noise;
+  const control::Saturation sat = g.saturation;
+  const double leader_psi = leader.bound("psi"), leader_force = leader.force_share * sat.force;
+  m.remainder = [t, box, h, k, K, noise, sat, leader_psi, leader_force](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+    const double F = std::min(sat.force, std::abs(K(0)) * e(0) + std::abs(K(1)) * e(1) + std::abs(K(2)) * e(2) +
+                                             std::abs(k.k1) * noise(0) + std::abs(k.k2) * noise(1) +
+                                             std::abs(K(2)) * noise(2));
+    const double G = std::min(sat.torque, std::abs(k.k3) * (e(3) + noise(3)) + std::abs(k.k4) * (e(4) + noise(4)) +
+                                              std::abs(k.k5) * (e(5) + noise(5)));
+    // Parallel straight paths: no curvature.
+    const PathEnvelope p = path_envelope(t, box, h, 0.0, F, G, e, 0, 1, 3, 4, 5);
+    if (!p.ok) return invalid(6);
+    const double leader_accel = t.a_u.hi * (leader_force + p.surge);
+    Eigen::VectorXd w(6);
+    w(0) = p.v * p.v / (2 * p.u_lo) + p.vt * p.psi * p.psi / 2;
+    w(1) = t.a_u.hi * p.surge + leader_accel;
+    // ds' + geo (u - u_l): the courses differ by the two heading errors (and side-slip).
+    const double dchi = p.psi + leader_psi + std::atan(p.v / p.u_lo);
+    w(2) = p.u_hi * dchi + p.du * dchi;
+    w(3) = (p.du + p.v * p.v / (2 * p.u_lo)) * p.psi + p.u_hi * std::pow(p.psi, 3) / 6;
+    w(4) = 0;
+    w(5) = t.a_r.hi * p.yaw + t.inertia_mismatch() * box.side_slip_acceleration +
+           t.a_r.hi * t.m_r_nominal * box.side_slip_estimate_error;
+    Eigen::MatrixXd A0 = Eigen::MatrixXd::Zero(6, 6);
+    A0(0, 1) = 1;
+    A0(2, 1) = box.avoidance_geometry.hi;
+    A0(3, 4) = p.vt;
+    A0(4, 5) = 1;
+    return abs_integral(A0, h) * w;
+  };
+  return m;
+}
+
+
+SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& leader) {
+  SampledModel m;
+  m.law = Law::formation;
+  // x = (ds, dV, dtheta, dpsi, r) at t_k, then the inputs held over the
+  // coming period and the two rate observers: the law's samples lie inside
+  // the period just elapsed, so the loop is a map of this whole vector.
+  m.states = {"ds", "dV", "dtheta", "dpsi", "r", "F", "G", "z_s", "z_theta"};
+  const BoxTerms t(box);
+  m.param_names = {"a_u", "a_r", "speed"};
+  m.params = {t.a_u, t.a_r, box.speed};
+  m.nominal = {1 / box.nominal.m_u(), 1 / box.nominal.m_r(), box.speed.mid()};
+  const double h = g.h;
+  const control::FormationGains k = g.formation;
+  const control::Slot slot = control::Slot::left();
+  // The line of sight from leader to follower in the follower's course frame
+  // (the right slot is its mirror image: the same bounds).
+  const double phi = std::atan2(-slot.distance * std::sin(slot.bearing), -slot.distance * std::cos(slot.bearing));
+  const double cphi = std::cos(phi), sphi = std::sin(phi), s_star = slot.distance;
+  const int mu = k.mu;
+  auto chain = [cphi, sphi, s_star](double V, double a_u, double a_r, Eigen::MatrixXd& A0, Eigen::MatrixXd& B0) {
+    A0 = Eigen::MatrixXd::Zero(5, 5);
+    B0 = Eigen::MatrixXd::Zero(5, 2);
+    A0(0, 1) = cphi;               // ds' = cos(phi) dV + V sin(phi) dpsi
+    A0(0, 3) = V * sphi;
+    A0(2, 1) = -sphi / s_star;     // dtheta' = (-sin(phi) dV + V cos(phi) dpsi) / s* - r
+    A0(2, 3) = V * cphi / s_star;
+    A0(2, 4) = -1;
+    A0(3, 4) = 1;                  // dpsi' = r (minus the leader's course rate, in w)
+    B0(1, 0) = a_u;                // dV' = a_u F
+    B0(4, 1) = a_r;                // r' = a_r G
+  };
+  m.step = [h, k, mu, chain](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+    Eigen::MatrixXd A0, B0, Phi, Gam;
+    chain(p[2], p[0], p[1], A0, B0);
+    A = Eigen::MatrixXd::Zero(9, 9);
+    E = Eigen::MatrixXd::Zero(9, 2 * mu);
+    discretize_nilpotent(A0, B0, h, Phi, Gam);
+    A.block(0, 0, 5, 5) = Phi;
+    A.block(0, 5, 5, 2) = Gam;
+    Eigen::RowVectorXd S_s = Eigen::RowVectorXd::Zero(7), O_s = S_s, S_t = S_s, O_t = S_s;
+    for (int nu = 0; nu < mu; ++nu) {
+      discretize_nilpotent(A0, B0, h * (nu + 1) / mu, Phi, Gam);
+      Eigen::RowVectorXd row_s(7), row_t(7);
+      row_s << Phi.row(0), Gam.row(0);
+      row_t << Phi.row(2), Gam.row(2);
+      S_s += k.lambda_s[nu] * row_s;
+      O_s += k.a_s[nu] * row_s;
+      S_t += k.lambda_theta[nu] * row_t;
+      O_t += k.a_theta[nu] * row_t;
+      E(7, nu) = k.a_s[nu];
+      E(8, mu + nu) = k.a_theta[nu];
+      E(5, nu) = k.k1 * k.lambda_s[nu] + k.k2 * k.a_s[nu];
+      E(6, mu + nu) = k.k3 * k.lambda_theta[nu] + k.k4 * k.a_theta[nu];
+    }
+    A.block(7, 0, 1, 7) = O_s;
+    A(7, 7) = k.b_s;
+    A.block(8, 0, 1, 7) = O_t;
+    A(8, 8) = k.b_theta;
+    A.block(5, 0, 1, 7) = k.k1 * S_s + k.k2 * O_s;
+    A(5, 7) = k.k2 * k.b_s;
+    A.block(6, 0, 1, 7) = k.k3 * S_t + k.k4 * O_t;
+    A(6, 8) = k.k4 * k.b_theta;
+  };
+  m.noise = Eigen::VectorXd(2 * mu);
+  m.noise << Eigen::VectorXd::Constant(mu, box.measurement.distance), Eigen::VectorXd::Constant(mu, box.measurement.bearing);
+  m.force_row = Eigen::RowVectorXd::Zero(9);
+  m.force_row(5) = 1;
+  m.torque_row = Eigen::RowVectorXd::Zero(9);
+  m.torque_row(6) = 1;
+  m.force_sat = g.saturation.force;
+  m.torque_sat = g.saturation.torque;
+  // The handover set must contain the absorbing set, or the follower would gather again.
+  m.limits = {{0, 4 * g.gathering.handover_ds}, {2, 4 * g.gathering.handover_dtheta}};
+  m.subsystems = {9};
+  const double leader_dr = leader.bound("dr"), leader_force = leader.force_share * g.saturation.force;
+  const double leader_du = leader.bound("du");
+  m.remainder = [t, box, h, k, mu, chain, cphi, sphi, s_star, leader_dr, leader_force,
+                 leader_du](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+    const double F = e(5), G = e(6);
+    const double beta_rate = box.side_slip_rate;
+    const double omega_l = leader_dr + box.leader_curvature * (box.speed.hi + leader_du);
+    // Intra-period bounds of x, by a monotone fixed point.
+    Eigen::VectorXd x = e.head(5);
+    double u_lo = 0, u_hi = 0, v = 0, beta = 0, surge = 0, yaw = 0, w_s = 0, w_t = 0;
+    Eigen::MatrixXd A0, B0;
+    chain(box.speed.hi + leader_du, t.a_u.hi, t.a_r.hi, A0, B0);
+    const Eigen::MatrixXd A0_abs = A0.cwiseAbs();
+    bool closed = false;
+    for (int it = 0; it < 200 && !closed; ++it) {
+      u_lo = box.speed.lo - leader_du - x(1);
+      u_hi = box.speed.hi + leader_du + x(1);
+      if (u_lo <= 0.1 || x(0) >= 0.5 * s_star || x(2) > 0.5 || x(3) > 0.5) return invalid(9);
+      v = t.sway(x(4) + beta_rate);
+      if (!std::isfinite(v)) return invalid(9);
+      beta = std::atan(v / u_lo);
+      surge = t.surge_mismatch(u_hi, v);
+      yaw = t.yaw_mismatch(u_hi, v, x(4));
+      // ds' and dtheta' beyond their linear parts: second-order geometry,
+      // side-slip in the course, 1/s against 1/s*.
+      const double dchi = x(3) + beta;
+      w_s = x(1) * x(2) + u_hi * (x(2) * x(2) + (x(2) + dchi) * (x(2) + dchi)) / 2 + u_hi * std::abs(sphi) * beta;
+      const double lin_t = (std::abs(sphi) * x(1) + u_hi * std::abs(cphi) * dchi) / s_star;
+      w_t = (w_s + lin_t * x(0)) / (s_star - x(0)) + u_hi * std::abs(cphi) * beta / s_star + beta_rate;
+      Eigen::VectorXd w(5);
+      w << w_s, t.a_u.hi * (surge + leader_force + surge) + v * beta_rate * u_hi / u_lo, w_t, omega_l,
+          t.a_r.hi * yaw;
+      Eigen::VectorXd rate = A0_abs * x + B0.cwiseAbs() * Eigen::Vector2d(F, G) + w;
+      const Eigen::VectorXd next = e.head(5) + h * rate;
+      closed = (next - x).cwiseAbs().maxCoeff() < 1e-13;
+      x = next;
+      if (!x.allFinite() || x.maxCoeff() > 1e3) return invalid(9);
+    }
+    if (!closed) return invalid(9);
+    Eigen::VectorXd w(5);
+    w << w_s, t.a_u.hi * (2 * surge + leader_force) + v * beta_rate * u_hi / u_lo, w_t, omega_l, t.a_r.hi * yaw;
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(9);
+    out.head(5) = abs_integral(A0_abs, h) * w;
+    // The samples inside the period carry the remainder too, and with them
+    // the held inputs and the observers of the next period.
+    for (int nu = 0; nu < mu; ++nu) {
+      const Eigen::VectorXd at = abs_integral(A0_abs, h * (nu + 1) / mu) * w;
+      out(5) += std::abs(k.k1 * k.lambda_s[nu] + k.k2 * k.a_s[nu]) * at(0);
+      out(6) += std::abs(k.k3 * k.lambda_theta[nu] + k.k4 * k.a_theta[nu]) * at(2);
+      out(7) += std::abs(k.a_s[nu]) * at(0);
+      out(8) += std::abs(k.a_theta[nu]) * at(2);
+    }
+    return out;
+  };
+  return m;
+}
+
+namespace {
+
+// The inner loops of gathering: speed (du = u - u_cmd) under F = k2 du and
+// course (chi = course - course_cmd, r) under G = k4 chi + k5 r. Their
+// commands move at the samples; the moves are in w.
+SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox& box) {
+  SampledModel m;
+  m.law = Law::gathering;
+  m.states = {"du", "chi", "r"};
+  const BoxTerms t(box);
+  m.param_names = {"a_u", "a_r"};
+  m.params = {t.a_u, t.a_r};
+  m.nominal = {1 / box.nominal.m_u(), 1 / box.nominal.m_r()};
+  const double h = g.h;
+  const control::PathFollowingGains k = g.path_following;
+  m.step = [h, k](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+    const double a_u = p[0], a_r = p[1];
+    A = Eigen::MatrixXd::Zero(3, 3);
+    E = Eigen::MatrixXd::Zero(3, 3);
+    A(0, 0) = 1 + a_u * h * k.k2;
+    E(0, 0) = a_u * h * k.k2;
+    Eigen::Matrix2d Phi;
+    Phi << 1, h, 0, 1;
+    const Eigen::Vector2d Gam(a_r * h * h / 2, a_r * h);
+    const Eigen::RowVector2d K(k.k4, k.k5);
+    A.block(1, 1, 2, 2) = Phi + Gam * K;
+    E.block(1, 1, 2, 2) = Gam * K;
+  };
+  m.noise = Eigen::VectorXd(3);
+  m.noise << box.measurement.du, box.measurement.psi, box.measurement.dr;
+  m.force_row = Eigen::RowVectorXd::Zero(3);
+  m.force_row(0) = k.k2;
+  m.force_noise = m.force_row;
+  m.torque_row = Eigen::RowVectorXd::Zero(3);
+  m.torque_row << 0, k.k4, k.k5;
+  m.torque_noise = m.torque_row;
+  m.force_sat = g.saturation.force;
+  m.torque_sat = g.saturation.torque;
+  m.subsystems = {1, 2};
+  const control::GatheringParams gp = g.gathering;
+  m.remainder = [t, box, h, k, gp](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+    const double u_hi = box.speed.hi + gp.max_extra_speed + e(0);
+    const double r = e(2) + h * t.a_r.hi * 2 * 160;  // intra-period growth, torque at most 2 G_s (feedback + mismatch)
+    const double v = t.sway(r + box.side_slip_rate);
+    if (!std::isfinite(v) || e(1) > 0.5) return invalid(3);
+    Eigen::VectorXd w(3);
+    // The speed command moves by gamma times the gap's change in one period.
+    w(0) = h * t.a_u.hi * t.surge_mismatch(u_hi, v) + gp.speed_gain * h * (u_hi + gp.max_extra_speed);
+    // The line-of-sight course moves at most v_t / lookahead; side-slip moves the course.
+    const double r_w = h * t.a_r.hi * t.yaw_mismatch(u_hi, v, r);
+    w(1) = h * (std::hypot(u_hi, v) / gp.lookahead + box.side_slip_rate) + h * r_w / 2;
+    w(2) = r_w;
+    return w;
+  };
+  return m;
+}
+
+}  // namespace
+
+LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& box) {
+  LawCertificate cert = certify(gathering_inner_model(g, box));
+  if (!cert.valid) return cert;
+  const LawCertificate pf = certify(path_following_model(g, box));
+  if (!pf.valid) {
+    cert.valid = false;
+    cert.reason = "needs a valid path-following certificate for the leader";
+    return cert;
+  }
+  // Worst-case comparison system of the offsets from the slot: |a| along,
+  // |c| across. The follower's speed is the leader's plus min(gamma |a|, cap)
+  // less the speed error; its course is the line of sight onto the approach
+  // line, atan(c / L), give or take the course error and the leader's.
+  const control::GatheringParams& gp = g.gathering;
+  const control::Slot slot = control::Slot::left();
+  const double h = g.h, L = gp.lookahead;
+  const double eps_u = cert.bound("du");
+  // The follower's course against the leader's: its own course error and
+  // the leader's heading error (side-slip included in both courses).
+  const double eps_chi = cert.bound("chi") + pf.bound("psi");
+  // Inside this distance of the slot the keeping law's admissible set holds:
+  // |s - s*| <= rho, |theta - theta*| <= asin(rho / s*) + eps_chi, and the
+  // follower is within 2 handover_ds of the slot point.
+  const double room = gp.handover_dtheta - eps_chi;
+  if (room <= 0 || eps_u >= gp.speed_gain * gp.handover_ds) {
+    cert.valid = false;
+    cert.reason = "the inner loops' errors leave no room inside the handover set";
+    return cert;
+  }
+  const double rho = 0.999 * std::min(gp.handover_ds, slot.distance * std::sin(room));
+  int worst = 0;
+  for (double leader_speed : {box.speed.lo, box.speed.hi}) {
+    for (double cap : {gp.max_extra_speed, 0.5 * leader_speed}) {  // behind, ahead
+      double a = box.gathering_along, c = box.gathering_across;
+      int k = 0;
+      for (; std::hypot(a, c) > rho; ++k) {
+        if (k > 1000000) {
+          cert.valid = false;
+          cert.reason = "the gathering comparison system does not reach the admissible set";
+          return cert;
+        }
+        const double extra = std::min(gp.speed_gain * a, cap);
+        const double speed = leader_speed + (cap == gp.max_extra_speed ? extra : -extra);
+        const double los = std::atan2(c, L);
+        // Worst case: the errors slow the closing along and across.
+        const double along_rate = cap == gp.max_extra_speed
+                                      ? (speed - eps_u) * std::cos(los + eps_chi) - leader_speed
+                                      : leader_speed - (speed + eps_u) * std::cos(std::max(0.0, los - eps_chi));
+        const double across_rate = (speed - eps_u) * std::sin(std::max(0.0, los - eps_chi)) - speed * std::sin(eps_chi);
+        a = std::max(0.0, a - h * along_rate);
+        c = std::max(0.0, c - h * across_rate);
+        if (along_rate <= 0 && across_rate <= 0 && a > rho) {
+          cert.valid = false;
+          cert.reason = "the gathering comparison system stalls outside the admissible set";
+          return cert;
+        }
+      }
+      worst = std::max(worst, k);
+    }
+  }
+  cert.periods = worst;
+  return cert;
+}
+
+std::vector<LawCertificate> certify_all(const control::Gains& g, const UncertaintyBox& box) {
+  std::vector<LawCertificate> out;
+  out.push_back(certify(path_following_model(g, box)));
+  const LawCertificate& leader = out.front();
+  if (leader.valid) {
+    out.push_back(certify(formation_model(g, box, leader)));
+    out.push_back(certify(avoidance_model(g, box, leader)));
+  } else {
+    for (Law l : {Law::formation, Law::avoidance}) {
+      LawCertificate c;
+      c.law = l;
+      c.reason = "needs a valid path-following certificate for the leader";
+      out.push_back(c);
+    }
+  }
+  out.push_back(certify_gathering(g, box));
+  return out;
+}
+}  // namespace shoal::design

@@ -1,0 +1,167 @@
+// The comparison-system engine against cases whose answer is known, and
+// against brute-force worst-case simulation.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "design/comparison.h"
+#include "control/key_reader.h"
+#include "design/laws.h"
+#include "des/input_error.h"
+#include "vehicle/params_io.h"
+
+namespace shoal::design {
+namespace {
+
+// e+ = a e + n, a in [lo, hi], |n| <= 1, no remainder.
+SampledModel scalar(double lo, double hi) {
+  SampledModel m;
+  m.states = {"e"};
+  m.params = {{lo, hi}};
+  m.nominal = {0.5 * (lo + hi)};
+  m.step = [](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+    A = Eigen::MatrixXd::Constant(1, 1, p[0]);
+    E = Eigen::MatrixXd::Constant(1, 1, 1.0);
+  };
+  m.noise = Eigen::VectorXd::Constant(1, 1.0);
+  m.remainder = [](const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(1); };
+  m.force_row = m.torque_row = Eigen::RowVectorXd::Zero(1);
+  return m;
+}
+
+TEST(Comparison, ScalarBoundIsTheExactWorstCase) {
+  const LawCertificate c = certify(scalar(0.5, 0.7));
+  ASSERT_TRUE(c.valid) << c.reason;
+  EXPECT_NEAR(c.rho, 0.7, 1e-12);
+  // The worst sequence (a = 0.7, n = +1 forever) converges to 1 / 0.3.
+  EXPECT_NEAR(c.bounds(0), 1 / 0.3, 1e-5);
+  EXPECT_GE(c.bounds(0), 1 / 0.3);
+}
+
+TEST(Comparison, UnstableVertexIsRejected) {
+  const LawCertificate c = certify(scalar(0.9, 1.1));
+  EXPECT_FALSE(c.valid);
+  EXPECT_GE(c.rho, 1.0);
+  EXPECT_NE(c.reason.find("rho(M)"), std::string::npos);
+}
+
+// A 2-state system with a bilinear parameter dependence, a quadratic
+// remainder, and measurement errors: random vertex switching and errors
+// (brute force) never leave the certified bounds, and shrinking the box
+// never enlarges them.
+SampledModel second_order(double width, double noise) {
+  SampledModel m;
+  m.states = {"x", "v"};
+  m.params = {{1 - width, 1 + width}, {1 - width, 1 + width}};
+  m.nominal = {1, 1};
+  m.step = [](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+    const double h = 0.2, a = p[0], b = p[1];
+    A.resize(2, 2);
+    A << 1 - 0.1 * a * b, h, -0.4 * a, 1 - 0.5 * b;
+    E.resize(2, 1);
+    E << 0.1 * a, 0.3 * b;
+  };
+  m.noise = Eigen::VectorXd::Constant(1, noise);
+  m.remainder = [](const Eigen::VectorXd& e) {
+    Eigen::VectorXd w(2);
+    w << 0.01 * e(0) * e(0), 0.02 * e(0) * e(1);
+    return w;
+  };
+  m.force_row = m.torque_row = Eigen::RowVectorXd::Zero(2);
+  m.subsystems = {2};
+  return m;
+}
+
+TEST(Comparison, BruteForceStaysInsideTheBounds) {
+  const SampledModel m = second_order(0.2, 0.05);
+  const LawCertificate c = certify(m);
+  ASSERT_TRUE(c.valid) << c.reason;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  double seen[2] = {0, 0};
+  for (int run = 0; run < 200; ++run) {
+    Eigen::Vector2d e = c.edge_point({6.283 * u(rng), 6.283 * u(rng)});
+    for (int k = 0; k < 400; ++k) {
+      std::vector<double> p = {m.params[0].lo + (m.params[0].hi - m.params[0].lo) * u(rng),
+                               m.params[1].lo + (m.params[1].hi - m.params[1].lo) * u(rng)};
+      if (run % 2) p = {u(rng) < 0.5 ? m.params[0].lo : m.params[0].hi, u(rng) < 0.5 ? m.params[1].lo : m.params[1].hi};
+      Eigen::MatrixXd A, E;
+      m.step(p, A, E);
+      const double n = (u(rng) < 0.5 ? -1 : 1) * 0.05;
+      Eigen::Vector2d w;
+      w << 0.01 * e(0) * e(0) * (2 * u(rng) - 1), 0.02 * e(0) * e(1) * (2 * u(rng) - 1);
+      e = A * e + E.col(0) * n + w;
+      for (int i = 0; i < 2; ++i) seen[i] = std::max(seen[i], std::abs(e(i)));
+    }
+  }
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LE(seen[i], c.bounds(i)) << c.states[static_cast<std::size_t>(i)];
+    EXPECT_GT(seen[i], 0.0);
+  }
+}
+
+TEST(Comparison, ShrinkingTheBoxNeverEnlargesTheBounds) {
+  const LawCertificate wide = certify(second_order(0.2, 0.05));
+  ASSERT_TRUE(wide.valid) << wide.reason;
+  for (double f : {0.75, 0.5, 0.25, 0.0}) {
+    const LawCertificate narrow = certify_with(second_order(0.2 * f, 0.05 * f), wide.T, wide.blocks);
+    ASSERT_TRUE(narrow.valid) << narrow.reason;
+    for (Eigen::Index i = 0; i < 2; ++i) EXPECT_LE(narrow.bounds(i), wide.bounds(i) * (1 + 1e-9)) << f;
+    EXPECT_LE(narrow.rho, wide.rho + 1e-12);
+  }
+}
+
+TEST(Comparison, NilpotentDiscretizationIsTheMatrixExponential) {
+  Eigen::MatrixXd A0 = Eigen::MatrixXd::Zero(3, 3), B0 = Eigen::MatrixXd::Zero(3, 1), Phi, Gam;
+  A0(0, 1) = 1.7;
+  A0(1, 2) = 1;
+  B0(2, 0) = 0.3;
+  discretize_nilpotent(A0, B0, 0.2, Phi, Gam);
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(4, 4);
+  aug.topLeftCorner(3, 3) = A0;
+  aug.topRightCorner(3, 1) = B0;
+  const Eigen::MatrixXd ex = (aug * 0.2).exp();
+  EXPECT_LT((ex.topLeftCorner(3, 3) - Phi).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((ex.topRightCorner(3, 1) - Gam).cwiseAbs().maxCoeff(), 1e-14);
+}
+
+vehicle::Params paper_auv() { return vehicle::load_params(SHOAL_SOURCE_DIR "/models/vehicles/paper_auv.yaml"); }
+
+TEST(Design, DestabilizingPathFollowingGainsAreRejected) {
+  control::Gains g = control::load_gains(SHOAL_SOURCE_DIR "/models/gains/hand_tuned.yaml");
+  g.path_following.k1 = -g.path_following.k1;  // pushes the vehicle away from its target
+  const UncertaintyBox box = load_uncertainty(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv.yaml", paper_auv());
+  const LawCertificate c = certify(path_following_model(g, box));
+  EXPECT_FALSE(c.valid);
+  EXPECT_GE(c.rho, 1.0);
+}
+
+TEST(Design, UncertaintyFileErrorsNameTheKey) {
+  const vehicle::Params p = paper_auv();
+  const std::string good = control::read_text_file(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv.yaml", "x");
+  EXPECT_NO_THROW(parse_uncertainty(good, "u.yaml", p));
+  auto message = [&](std::string text) {
+    try {
+      parse_uncertainty(text, "u.yaml", p);
+    } catch (const InputError& e) {
+      return e.problem();
+    }
+    return std::string("no error");
+  };
+  std::string t = good;
+  t.replace(t.find("  X_uu: 0.2"), 11, "  X_uu: 1.5");
+  EXPECT_NE(message(t).find("coefficients.X_uu"), std::string::npos) << message(t);
+  t = good;
+  t.replace(t.find("  N_ur: 0.2\n"), 12, "");
+  EXPECT_NE(message(t).find("coefficients.N_ur"), std::string::npos) << message(t);
+  t = good + "extra: 1\n";
+  EXPECT_NE(message(t).find("unknown key 'extra'"), std::string::npos) << message(t);
+  t = good;
+  t.replace(t.find("speed: [1.0, 2.0]"), 17, "speed: [2.0, 1.0]");
+  EXPECT_NE(message(t).find("speed"), std::string::npos) << message(t);
+}
+
+}  // namespace
+}  // namespace shoal::design
