@@ -1,10 +1,28 @@
 #include "control/avoidance.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "control/saturation.h"
 
 namespace shoal::control {
+
+CourseLine settled_course(const vehicle::Integrator& model, const vehicle::State& x0, double torque_share, double h) {
+  const vehicle::Params& p = model.params();
+  const double sign = x0.r > 0 ? 1.0 : -1.0;
+  vehicle::State x = x0;
+  // Bounded: no turn rate these vehicles reach takes 20 s to arrest.
+  for (int k = 0; k < 100 && x.r * sign > 0; ++k) {
+    vehicle::Input in;
+    in.F = vehicle::d_u(p, x.u, x.v);
+    in.G = vehicle::d_r(p, x.u, x.v, x.r) - sign * torque_share;
+    x = model.advance(x, in, h);
+  }
+  // Side-slip as the path-following errors take it (0 astern or at rest).
+  const double course = x.psi + (x.u > 0.05 ? std::atan(x.v / x.u) : 0.0);
+  const guidance::Vec2 dir(std::cos(course), std::sin(course)), end(x.x, x.y);
+  return {end - dir * std::max(0.0, (end - guidance::Vec2(x0.x, x0.y)).dot(dir)), dir};
+}
 
 FormationAvoider::FormationAvoider(const vehicle::Params& follower, const Gains& gains, const guidance::Path* detour,
                                    double s0, double slot_distance)

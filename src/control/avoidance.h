@@ -7,8 +7,22 @@
 // would fall behind the leader by the difference).
 #include "control/formation.h"
 #include "control/path_following.h"
+#include "vehicle/integrator.h"
 
 namespace shoal::control {
+
+// The straight line a follower can hold soonest, to plan its own detour on
+// and to look for obstacles along. The laws' feedforward cancels the yaw
+// damping, so only the feedback share G_s slows a turn (at most G_s / m_r,
+// 0.044 rad/s^2 for the stand-in vehicle): caught at 0.29 rad/s in a
+// gathering turn, a follower sweeps on through about 0.9 rad. A detour laid
+// along its heading of that instant cannot be tracked. The line has the
+// course at which the turn, arrested with the full G_s by the model, stops,
+// and starts abeam the vehicle.
+struct CourseLine {
+  guidance::Vec2 start, direction;
+};
+CourseLine settled_course(const vehicle::Integrator& model, const vehicle::State& x, double torque_share, double h);
 
 class FormationAvoider {
  public:

@@ -111,6 +111,9 @@ class Executive {
   control::Command command(Auv& a);
   bool outage(int v, double t) const;
   std::optional<int> obstacle_ahead(Auv& a);
+  control::CourseLine own_course(const Auv& a) const {
+    return control::settled_course(*a.integrator, a.x, s_.gains.saturation.torque, s_.gains.h);
+  }
   bool plan_own_detour(Auv& a, int obstacle, double t);
   enum class DetourPlan { Left, Right, NotNeeded, Infeasible };
   DetourPlan plan_detour_for(Auv& a, const guidance::Path& lane, double s_from, int o, double max_offset, double t);
@@ -238,9 +241,9 @@ std::optional<int> Executive::obstacle_ahead(Auv& a) {
       closest = std::min(closest, guidance::obstacle_distance(o, plan_.path.position(sp)));
     }
   } else {
-    const double c = std::cos(a.x.psi), sn = std::sin(a.x.psi);
+    const control::CourseLine ln = own_course(a);
     for (double k = 0; k <= s_.sensor.range; k += 2) {
-      closest = std::min(closest, guidance::obstacle_distance(o, Vec2(a.x.x + k * c, a.x.y + k * sn)));
+      closest = std::min(closest, guidance::obstacle_distance(o, ln.start + ln.direction * k));
     }
   }
   // The same test the detour planner applies: an obstacle the path keeps
@@ -292,9 +295,10 @@ bool Executive::plan_leader_detour(Auv& a, double t, std::string& side_event) {
   return false;
 }
 
-// A follower bypasses on a straight lane along its own course.
+// A follower bypasses on a straight lane along the course it can hold.
 bool Executive::plan_own_detour(Auv& a, int o, double t) {
-  const Vec2 p(a.x.x, a.x.y), dir(std::cos(a.x.psi), std::sin(a.x.psi));
+  const control::CourseLine ln = own_course(a);
+  const Vec2 p = ln.start, dir = ln.direction;
   a.own_lane = guidance::Path::through({p, p + dir * 150.0, p + dir * 300.0});
   const DetourPlan plan = plan_detour_for(a, *a.own_lane, 0.0, o, std::numeric_limits<double>::infinity(), t);
   if (plan == DetourPlan::NotNeeded) a.passed[o] = 1;

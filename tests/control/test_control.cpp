@@ -278,6 +278,86 @@ TEST(AvoidanceInFormation, FollowerOnItsDetourKeepsOnlyItsDistance) {
 namespace shoal {
 namespace {
 
+// Minimum clearance of a follower starting at x on the detour around `rock`
+// planned on the straight lane from `start` along `dir` (planned 6 m clear,
+// as the mission plans: 5 m plus the tracking allowance), its leader 110 m
+// ahead so that the k6 term pushes it; +inf when no detour is needed.
+double own_detour_clearance(const Fixture& f, vehicle::State x, const guidance::Vec2& start,
+                            const guidance::Vec2& dir, const guidance::Circle& rock) {
+  const auto lane = guidance::Path::through({start, start + dir * 150.0, start + dir * 300.0});
+  guidance::DetourSpec spec;
+  spec.obstacle = rock;
+  spec.side = lane.frame_at(rock.center, 0).y1 > 0 ? guidance::Side::Right : guidance::Side::Left;
+  spec.clearance = 6;
+  guidance::Detour detour;
+  try {
+    detour = guidance::plan_detour(lane, 0, spec);
+  } catch (const guidance::PlanningError& e) {
+    if (e.kind() == guidance::PlanningError::Kind::NotNeeded) return INFINITY;
+    throw;
+  }
+  vehicle::State leader;
+  leader.x = start.x() + 110 * dir.x();
+  leader.y = start.y() + 110 * dir.y();
+  leader.psi = std::atan2(dir.y(), dir.x());
+  leader.u = 1.5;
+  control::FormationAvoider avoid(f.params, f.gains, &detour.path, 0.0);
+  double min_clearance = INFINITY;
+  for (int k = 0; k < 1000 && !avoid.done(); ++k) {
+    const control::Command c = avoid.update(leader, x, 1.5);
+    x = f.integrator.advance(x, c.input, f.gains.h);
+    leader.x += 1.5 * f.gains.h * dir.x();
+    leader.y += 1.5 * f.gains.h * dir.y();
+    min_clearance = std::min(min_clearance, guidance::obstacle_distance(rock, guidance::Vec2(x.x, x.y)));
+  }
+  EXPECT_TRUE(avoid.done());
+  return min_clearance;
+}
+
+TEST(AvoidanceInFormation, OwnDetourOutOfATurnIsLaidOnTheCourseItCanHold) {
+  // The state of the small-area mission's third AUV when it met the obstacle
+  // in a gathering turn: 2.36 m/s, 0.286 rad/s, side-slip -0.21 rad.
+  Fixture f;
+  vehicle::State x;
+  x.psi = 0.806;
+  x.u = 2.36;
+  x.v = -0.49;
+  x.r = 0.286;
+  const control::CourseLine line = control::settled_course(f.integrator, x, f.gains.saturation.torque, f.gains.h);
+  EXPECT_NEAR(line.direction.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(line.direction.dot(line.start), 0.0, 1e-9);  // abeam the vehicle
+  const guidance::Vec2 n(-line.direction.y(), line.direction.x());
+  const guidance::Vec2 heading(std::cos(x.psi), std::sin(x.psi)), heading_n(-heading.y(), heading.x());
+  double worst = INFINITY, worst_on_heading = INFINITY;
+  for (double ahead : {30.0, 45.0, 60.0}) {
+    for (double off : {-4.0, 0.0, 4.0}) {
+      const double c = own_detour_clearance(f, x, line.start, line.direction,
+                                            guidance::Circle{line.start + line.direction * ahead + n * off, 6.0});
+      ASSERT_TRUE(std::isfinite(c));  // every one of these rocks needs a detour
+      worst = std::min(worst, c);
+      // The same rocks placed on the line of the heading, and the detour
+      // laid along it (how it was planned before): not asserted, printed.
+      worst_on_heading = std::min(worst_on_heading, own_detour_clearance(f, x, guidance::Vec2(0, 0), heading,
+                                                                         guidance::Circle{heading * ahead + heading_n * off, 6.0}));
+    }
+  }
+  EXPECT_GT(worst, 5.0);  // the configured clearance: tracking within the 1 m allowance
+  std::printf("own detour out of a turn: settled course %.2f rad (heading %.2f), min clearance %.2f m; "
+              "laid along the heading instead: %.2f m\n",
+              std::atan2(line.direction.y(), line.direction.x()), x.psi, worst, worst_on_heading);
+
+  // Running straight, the line is its course through its own position.
+  vehicle::State straight_run;
+  straight_run.x = 3;
+  straight_run.y = -2;
+  straight_run.psi = 0.4;
+  straight_run.u = 1.5;
+  const control::CourseLine s = control::settled_course(f.integrator, straight_run, f.gains.saturation.torque, f.gains.h);
+  EXPECT_NEAR(s.start.x(), 3, 1e-12);
+  EXPECT_NEAR(s.start.y(), -2, 1e-12);
+  EXPECT_NEAR(std::atan2(s.direction.y(), s.direction.x()), 0.4, 1e-12);
+}
+
 TEST(Gathering, FromTheWrongSideItCrossesOnlyWellBehindTheLeader) {
   // Slot on the left (y > 0), follower starts on the right, just 8 m behind
   // the leader: it must drop back first and cross the leader's track at least

@@ -1,5 +1,6 @@
 // The hybrid mission end to end on a small area with one obstacle on the
 // first lane: supervisors in the loop, no violation, the paper's sequence.
+#include <cstdint>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -49,11 +50,33 @@ MissionSetup small_mission() {
   return s;
 }
 
-// KNOWN FAILURE, kept for the next session (see the issue notes): an
-// obstacle 2 m off the first lane on a 160 m area. The third AUV meets it a
-// second time while gathering outside the area; its own detour (69 m, planned
-// 6 m clear) is valid, but the avoidance law cuts across the obstacle
-// (clearance -5.3 m at t = 222 s), and gathering then takes until 1609 s.
+// The reproduced failure on this area: a follower met the obstacle in a
+// gathering turn, its own detour was laid along its heading of that instant,
+// and it cut across the obstacle (-5.3 m at t = 222 s with seed 1; -1.9 to
+// -5.3 m with seeds 1 to 8). Laid on the course it can hold, every seed keeps
+// 6 m clear.
+TEST(Mission, SmallAreaFollowersKeepClearOfTheObstacle) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    MissionSetup s = small_mission();
+    s.seed = seed;
+    const MissionResult r = run_mission(s);
+    int follower_detours = 0;
+    for (const auto& e : r.events) follower_detours += e.vehicle > 0 && e.event == "OD";
+    EXPECT_GT(follower_detours, 0) << "seed " << seed;  // the followers really bypass on their own
+    // Detours are planned 5 m clear; 1 m is allowed for tracking error.
+    EXPECT_GT(r.min_clearance, 5.0 - 1.0) << "seed " << seed;
+    EXPECT_EQ(r.violations, 0) << "seed " << seed;
+    EXPECT_TRUE(r.leader_string_in_spec) << "seed " << seed;
+  }
+}
+
+// KNOWN FAILURE, kept for the next session (docs/mission.md, known limits):
+// the obstacle is now kept clear of (above), but AUV2, keeping formation on
+// AUV1 while AUV1 is on its own detour and then gathers, closes to 1.6 m of
+// it at t = 129 s (and makes the KLF RMS 2.1 m); gathering on the wrong side
+// it then sits 2 s* behind its leader's ideal pose for over 1000 s, and the
+// leader, in G, runs the next lane without counting it: the area is not
+// covered in 2000 s.
 TEST(Mission, DISABLED_SmallAreaObstacleNextToTheLane) {
   const MissionResult r = run_mission(small_mission());
   std::printf("outcome: %s; time %.0f s; violations %d; min separation %.2f m; min clearance %.2f m; leader string in L(H): %d\n",
