@@ -25,6 +25,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(Threads REQUIRED)
+find_package(NLopt REQUIRED)  # certified gains: the search over T and the gains
 # cairo has no CMake config in Debian; pkg-config finds it (report: mission figure, SVG + PNG).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

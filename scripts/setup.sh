@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libpugixml-dev                    # Supremica "Automata" XML reader
   libcairo2-dev                     # mission figure (SVG and PNG)
+  libnlopt-dev libnlopt-cxx-dev     # certified gains: derivative-free search (C library, C++ header)
 )
 
 missing=()

@@ -58,9 +58,14 @@ add_library(shoal_design
   design/uncertainty.cpp
   design/comparison.cpp
   design/laws.cpp
+  design/verify.cpp
+  design/basis_search.cpp
+  design/lifted.cpp
+  design/synthesis.cpp
+  design/certificate_io.cpp
 )
 target_include_directories(shoal_design PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shoal_design PUBLIC shoal_control PRIVATE yaml-cpp fmt::fmt)
+target_link_libraries(shoal_design PUBLIC shoal_control PRIVATE yaml-cpp fmt::fmt NLopt::nlopt)
 
 # Per-AUV discrete-event executive: supervisors at run time, messages, decisions.
 add_library(shoal_mission
@@ -130,10 +135,11 @@ if(NOT SHOAL_FUZZ)
     cli/vehicle_commands.cpp
     cli/motion_commands.cpp
     cli/run_command.cpp
+    cli/design_commands.cpp
     cli/output.cpp
   )
   target_link_libraries(shoal PRIVATE shoal_des CLI11::CLI11 nlohmann_json::nlohmann_json)
-  target_link_libraries(shoal PRIVATE shoal_vehicle shoal_sim shoal_scenario shoal_report yaml-cpp)
+  target_link_libraries(shoal PRIVATE shoal_vehicle shoal_sim shoal_scenario shoal_report shoal_design yaml-cpp)
   target_compile_definitions(shoal PRIVATE SHOAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(shoal PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

@@ -1,7 +1,9 @@
-# The uncertainty the shipped gains are certified for (issue 5): +-5 % on mass
-# and inertia, +-20 % on every hydrodynamic derivative, the measurement errors
-# of docs/control.md, the nominal speed range and the paper's curvature bound.
-# Every number is a design input; the paper gives none of them.
+# The uncertainty box of issue 5's example: +-5 % on mass and inertia, +-20 %
+# on every hydrodynamic derivative, the measurement errors of docs/control.md,
+# the paper's curvature bound. Every number is a design input; the paper gives
+# none. With the paper's laws, `shoal design synth` does NOT certify any law
+# on this box yet (docs/design.md says why); paper_auv_reduced.yaml is the box
+# the path-following law is certified on.
 coefficients:
   m: 0.05
   Iz: 0.05
@@ -16,7 +18,7 @@ coefficients:
   N_uv: 0.2
   N_vv: 0.2
   N_ur: 0.2
-speed: [1.0, 2.0]        # m/s, nominal speed range u_d
+speed: [1.4, 1.6]        # m/s, nominal speed range u_d: the missions run at 1.5
 curvature: 0.12          # 1/m, the paper's bound on planned paths
 leader_curvature: 0      # 1/m, formation is kept on straight lanes (turns are gathering)
 measurement:             # the simulation's bounds (docs/control.md)

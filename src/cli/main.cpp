@@ -1,5 +1,6 @@
 // shoal: one executable, subcommands per module. Exit codes: 0 success,
-// 2 bad input (one message on stderr naming file, line or key), 1 internal error.
+// 2 bad input (one message on stderr naming file, line or key), 1 internal
+// error or a check that did not pass (`shoal design check|verify`).
 #include <cstdio>
 #include <exception>
 
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   shoal::cli::add_motion_commands(app);
   shoal::cli::add_run_command(app);
   shoal::cli::add_vehicle_commands(app);
+  shoal::cli::add_design_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -25,6 +27,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own failure (its report says why), e.g. a certificate that does not hold
   } catch (const CLI::ParseError& e) {
     fmt::print(stderr, "shoal: {}\n", e.what());
     return 2;

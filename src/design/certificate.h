@@ -29,11 +29,15 @@ struct LawCertificate {
   std::vector<std::string> states;  // coordinates of e (model order)
   std::vector<int> blocks;          // sizes of the blocks of V, summing to states.size()
   Eigen::MatrixXd T;                // V = |T e| block-wise
+  // One step of the comparison system spans `lift` control periods
+  // (V_k+lift <= M V_k + c); the parameter box was cut into `subdivisions`
+  // pieces per parameter to enclose the lifted maps (design/lifted.cpp).
+  int lift = 1, subdivisions = 1;
   Eigen::MatrixXd M;                // comparison matrix, blocks x blocks, >= 0
   Eigen::VectorXd c;                // comparison offset, one per block
   double rho = 0;                   // spectral radius of M
-  Eigen::VectorXd absorbing;        // V bound, (I - M)^-1 c (one per block)
-  Eigen::VectorXd bounds;           // |e_i| <= bounds(i), one per state
+  Eigen::VectorXd absorbing;        // V bound, (I - M)^-1 c (one per block), at the lifted steps
+  Eigen::VectorXd bounds;           // |e_i| <= bounds(i) at every sample, one per state
   // The largest feedback magnitude on the absorbing set, measurement errors
   // included, as a share of its saturation level (< 1: saturation inactive).
   double force_share = 0, torque_share = 0;
@@ -42,6 +46,9 @@ struct LawCertificate {
   int periods = 0;
   bool valid = false;
   std::string reason;  // why not valid
+  // The bounds the measurement errors and held disturbances alone give
+  // (no remainder): where a search for gains steers while still invalid.
+  Eigen::VectorXd first_pass;
 
   // The certified bound on the state named `name` (throws if not a state).
   double bound(const std::string& name) const;

@@ -47,6 +47,11 @@ std::vector<double> vertex(const SampledModel& m, std::uint64_t mask) {
 
 }  // namespace
 
+Eigen::MatrixXd block_norm_map(const Eigen::MatrixXd& m, const std::vector<int>& row_blocks,
+                               const std::vector<int>& col_blocks) {
+  return block_norms(m, row_blocks, col_blocks);
+}
+
 const char* law_name(Law law) {
   switch (law) {
     case Law::path_following: return "path_following";
@@ -196,11 +201,37 @@ LawCertificate certify(const SampledModel& model) {
   if (!model.subsystems.empty() && lyapunov_basis(A, model.subsystems, &T))
     tries.push_back(certify_with(model, T, model.subsystems));
   tries.push_back(certify_with(model, Eigen::MatrixXd::Identity(n, n), std::vector<int>(static_cast<std::size_t>(n), 1)));
+  // Searched T, started from the modal one: component-wise V, one block per
+  // subsystem, one block for all (a skew coupling such as the Frenet frame's
+  // rotation costs nothing in a Euclidean block but its full size across blocks).
+  if (model.search_evaluations > 0 && modal_basis(A, &T, &blocks)) {
+    std::vector<std::vector<int>> structures = {std::vector<int>(static_cast<std::size_t>(n), 1), {static_cast<int>(n)}};
+    if (!model.subsystems.empty()) structures.push_back(model.subsystems);
+    for (const auto& b : structures) tries.push_back(search_basis(model, T, b, model.search_evaluations, 0.01));
+  }
+  for (int lift : model.lifts) tries.push_back(certify_lifted(model, lift, model.subdivisions));
   std::size_t best = 0;
   for (std::size_t i = 1; i < tries.size(); ++i)
     if (score(tries[i]) < score(tries[best]) || (!tries[best].valid && !tries[i].valid && tries[i].rho < tries[best].rho))
       best = i;
   return tries[best];
+}
+
+Eigen::MatrixXd comparison_matrix(const SampledModel& model, const Eigen::MatrixXd& T, const std::vector<int>& blocks,
+                                  Eigen::VectorXd* c_noise) {
+  const Eigen::MatrixXd X = T.partialPivLu().inverse();
+  const auto nb = static_cast<Eigen::Index>(blocks.size());
+  const std::vector<int> noise_ones(static_cast<std::size_t>(model.noise.size()), 1);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(nb, nb);
+  if (c_noise) *c_noise = Eigen::VectorXd::Zero(nb);
+  const std::uint64_t vertices = std::uint64_t{1} << model.params.size();
+  Eigen::MatrixXd A, E;
+  for (std::uint64_t mask = 0; mask < vertices; ++mask) {
+    model.step(vertex(model, mask), A, E);
+    M = M.cwiseMax(block_norms(T * A * X, blocks, blocks));
+    if (c_noise && model.noise.size() > 0) *c_noise = c_noise->cwiseMax(block_norms(T * E, blocks, noise_ones) * model.noise);
+  }
+  return M;
 }
 
 LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T, const std::vector<int>& blocks) {
@@ -213,17 +244,8 @@ LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T,
   const auto nb = static_cast<Eigen::Index>(blocks.size());
   const Eigen::MatrixXd X = T.partialPivLu().inverse();
   const std::vector<int> ones(static_cast<std::size_t>(n), 1);
-  const std::vector<int> noise_ones(static_cast<std::size_t>(model.noise.size()), 1);
-
-  cert.M = Eigen::MatrixXd::Zero(nb, nb);
-  Eigen::VectorXd c_noise = Eigen::VectorXd::Zero(nb);
-  const std::uint64_t vertices = std::uint64_t{1} << model.params.size();
-  for (std::uint64_t mask = 0; mask < vertices; ++mask) {
-    Eigen::MatrixXd A, E;
-    model.step(vertex(model, mask), A, E);
-    cert.M = cert.M.cwiseMax(block_norms(T * A * X, blocks, blocks));
-    if (model.noise.size() > 0) c_noise = c_noise.cwiseMax(block_norms(T * E, blocks, noise_ones) * model.noise);
-  }
+  Eigen::VectorXd c_noise;
+  cert.M = comparison_matrix(model, T, blocks, &c_noise);
   cert.rho = spectral_radius(cert.M);
   const Eigen::MatrixXd T_to_V = block_norms(T, blocks, ones);  // |w| in e  ->  bound in V
   const Eigen::MatrixXd V_to_e = block_norms(X, ones, blocks);  // V  ->  |e|
@@ -265,6 +287,8 @@ LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T,
   b = b * (1 + 1e-6) + Eigen::VectorXd::Constant(nb, 1e-12);
   bool ok = true;
   cert.c = offset(b, &ok);
+  if (!cert.c.allFinite() || (cert.c.array() < 0).any() || (b.array() < 0).any())
+    return fail("numerical failure: a negative or non-finite bound");
   if (!ok || ((cert.M * b + cert.c).array() > b.array()).any())
     return fail("the absorbing set is not invariant (M b + c(b) <= b fails)");
   cert.absorbing = b;

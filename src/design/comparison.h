@@ -36,6 +36,17 @@ struct SampledModel {
   // Sizes of the loop's subsystems (contiguous state ranges), each of which
   // may get one quadratic Lyapunov function as its block of V.
   std::vector<int> subsystems;
+  // Budget of the search over T in certify() (0: no search).
+  int search_evaluations = 4000;
+  // Lifted comparison systems certify() tries (periods per step), and the
+  // cuts per parameter of their enclosures.
+  std::vector<int> lifts = {10, 25, 50, 100};
+  int subdivisions = 1;
+  // Pieces each parameter's interval is cut into for the lifted systems
+  // (times `subdivisions`; empty: one each). A parameter constant along a
+  // piece of path (the curvature) is cut finely: each piece's own center
+  // then carries the coupling exactly, instead of as a worst-case radius.
+  std::vector<int> cuts;
   // Nested saturations that must stay inactive: (state index, level).
   std::vector<std::pair<int, double>> limits;
 };
@@ -48,6 +59,34 @@ struct SampledModel {
 LawCertificate certify(const SampledModel& model);
 // The same with a given T and blocks (re-verification of a stored certificate).
 LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T, const std::vector<int>& blocks);
+
+// M = max over the box of the block norms of T A T^-1, and (optionally)
+// the measurement-error part of c.
+Eigen::MatrixXd comparison_matrix(const SampledModel& model, const Eigen::MatrixXd& T, const std::vector<int>& blocks,
+                                  Eigen::VectorXd* c_noise = nullptr);
+
+// A search over T with a given block structure, from T0: first the
+// smallest rho(M), then, once rho(M) <= 1 - margin, the smallest certified
+// bounds (NLopt's subplex, derivative-free: M is not smooth in T). Returns
+// the best certificate met; `evaluations` bounds the work.
+LawCertificate search_basis(const SampledModel& model, const Eigen::MatrixXd& T0, const std::vector<int>& blocks,
+                            int evaluations, double margin);
+
+// The lifted comparison system in the error coordinates (T = I): over N
+// control periods, e_k+N = A_c^N e_k + sum_j A_c^j (D e + E n + w), with A_c
+// the center of A over a sub-box and |D| its entry-wise radius, folded into
+// the remainder. The exact signed powers keep the cancellations that
+// |T A T^-1| loses, so the bounds approach the loop's worst-case l1 gain.
+// With subdivisions > 1 the box is cut into subdivisions^np sub-boxes, each
+// certified on its own, and the bounds are the largest over them: valid for
+// parameters that stay in one sub-box (constant vehicle coefficients, a
+// constant nominal speed and curvature along a piece of path); with 1, the
+// parameters may vary in time over the whole box.
+LawCertificate certify_lifted(const SampledModel& model, int periods, int subdivisions);
+
+// Block-wise norms of m: out(b, c) = || m(rows of block b, cols of block c) ||_2.
+Eigen::MatrixXd block_norm_map(const Eigen::MatrixXd& m, const std::vector<int>& row_blocks,
+                               const std::vector<int>& col_blocks);
 
 // Spectral radius of a small square matrix.
 double spectral_radius(const Eigen::MatrixXd& M);

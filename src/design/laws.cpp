@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+
+#include <Eigen/LU>
 
 #include "control/formation.h"
 
@@ -150,6 +153,7 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
   m.torque_sat = g.saturation.torque;
   m.limits = {{0, k.s1_limit}, {2, k.y1_limit}};
   m.subsystems = {2, 3};
+  m.cuts = {1, 1, 1, 9};  // the curvature: constant along each arc of a path
   const Eigen::VectorXd noise = m.noise;
   const control::Saturation sat = g.saturation;
   m.remainder = [t, box, h, k, noise, sat](const Eigen::VectorXd& e) -> Eigen::VectorXd {
@@ -182,7 +186,9 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
 SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& leader) {
   SampledModel m;
   m.law = Law::avoidance;
-  // du here is the speed relative to the leader's, u - u_l.
+  // du here is the speed against the nominal u_d; the leader's own speed
+  // error (bounded by its certificate) is a seventh error input: the law
+  // sees u - u_l, the target moves with u_l, and ds with u - u_l.
   m.states = {"s1", "du", "ds", "y1", "psi", "dr"};
   const BoxTerms t(box);
   m.param_names = {"a_u", "a_r", "speed", "geometry"};
@@ -196,7 +202,7 @@ SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box,
   m.step = [h, k, K, gamma](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
     const double a_u = p[0], a_r = p[1], V = p[2], geo = p[3];
     A = Eigen::MatrixXd::Zero(6, 6);
-    E = Eigen::MatrixXd::Zero(6, 6);
+    E = Eigen::MatrixXd::Zero(6, 7);
     // The target advances h (u_l + gamma ds_k); ds' = -geo (u - u_l).
     Eigen::Matrix3d Phi;
     Phi << 1, h, -h * gamma, 0, 1, 0, 0, -geo * h, 1;
@@ -206,18 +212,20 @@ SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box,
     // distance also sets the target's advance.
     E.block(0, 0, 3, 3) = Gam * K;
     E(0, 2) -= h * gamma;
+    E.block(0, 6, 3, 1) = -Gam * k.k2 + Eigen::Vector3d(-h, 0, geo * h);
     yaw_chain(h, V, a_r, k, 3, A, E);
   };
   const MeasurementBounds& n = box.measurement;
-  m.noise = Eigen::VectorXd(6);
-  m.noise << n.s1, n.du, n.distance, n.y1, n.psi, n.dr;
+  m.noise = Eigen::VectorXd(7);
+  m.noise << n.s1, n.du, n.distance, n.y1, n.psi, n.dr, leader.bound("du");
   m.force_row = Eigen::RowVectorXd::Zero(6);
   m.force_row << K(0), K(1), K(2), 0, 0, 0;
-  m.force_noise = Eigen::RowVectorXd::Zero(6);
-  m.force_noise << k.k1, k.k2, K(2), 0, 0, 0;
+  m.force_noise = Eigen::RowVectorXd::Zero(7);
+  m.force_noise << k.k1, k.k2, K(2), 0, 0, 0, k.k2;
   m.torque_row = Eigen::RowVectorXd::Zero(6);
   m.torque_row << 0, 0, 0, k.k3, k.k4, k.k5;
-  m.torque_noise = m.torque_row;
+  m.torque_noise = Eigen::RowVectorXd::Zero(7);
+  m.torque_noise.head(6) = m.torque_row;
   m.force_sat = g.saturation.force;
   m.torque_sat = g.saturation.torque;
   // Inside the certified set: no nested saturation, no speed clamp.
@@ -226,20 +234,19 @@ SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box,
   m.subsystems = {3, 3};
   const Eigen::VectorXd noise = m.noise;
   const control::Saturation sat = g.saturation;
-  const double leader_psi = leader.bound("psi"), leader_force = leader.force_share * sat.force;
-  m.remainder = [t, box, h, k, K, noise, sat, leader_psi, leader_force](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+  const double leader_psi = leader.bound("psi");
+  m.remainder = [t, box, h, k, K, noise, sat, leader_psi](const Eigen::VectorXd& e) -> Eigen::VectorXd {
     const double F = std::min(sat.force, std::abs(K(0)) * e(0) + std::abs(K(1)) * e(1) + std::abs(K(2)) * e(2) +
                                              std::abs(k.k1) * noise(0) + std::abs(k.k2) * noise(1) +
-                                             std::abs(K(2)) * noise(2));
+                                             std::abs(K(2)) * noise(2) + std::abs(k.k2) * noise(6));
     const double G = std::min(sat.torque, std::abs(k.k3) * (e(3) + noise(3)) + std::abs(k.k4) * (e(4) + noise(4)) +
                                               std::abs(k.k5) * (e(5) + noise(5)));
     // Parallel straight paths: no curvature.
     const PathEnvelope p = path_envelope(t, box, h, 0.0, F, G, e, 0, 1, 3, 4, 5);
     if (!p.ok) return invalid(6);
-    const double leader_accel = t.a_u.hi * (leader_force + p.surge);
     Eigen::VectorXd w(6);
     w(0) = p.v * p.v / (2 * p.u_lo) + p.vt * p.psi * p.psi / 2;
-    w(1) = t.a_u.hi * p.surge + leader_accel;
+    w(1) = t.a_u.hi * p.surge;
     // ds' + geo (u - u_l): the courses differ by the two heading errors (and side-slip).
     const double dchi = p.psi + leader_psi + std::atan(p.v / p.u_lo);
     w(2) = p.u_hi * dchi + p.du * dchi;
@@ -264,6 +271,9 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
   // x = (ds, dV, dtheta, dpsi, r) at t_k, then the inputs held over the
   // coming period and the two rate observers: the law's samples lie inside
   // the period just elapsed, so the loop is a map of this whole vector.
+  // dV and dpsi are the follower's speed and course against the nominal
+  // motion (u_d along the lane); the leader's own speed and course errors,
+  // bounded by its certificate, enter as disturbances of ds and dtheta.
   m.states = {"ds", "dV", "dtheta", "dpsi", "r", "F", "G", "z_s", "z_theta"};
   const BoxTerms t(box);
   m.param_names = {"a_u", "a_r", "speed"};
@@ -285,24 +295,37 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
     A0(2, 1) = -sphi / s_star;     // dtheta' = (-sin(phi) dV + V cos(phi) dpsi) / s* - r
     A0(2, 3) = V * cphi / s_star;
     A0(2, 4) = -1;
-    A0(3, 4) = 1;                  // dpsi' = r (minus the leader's course rate, in w)
+    A0(3, 4) = 1;                  // dpsi' = r (plus beta', in w)
     B0(1, 0) = a_u;                // dV' = a_u F
     B0(4, 1) = a_r;                // r' = a_r G
   };
+  // Error inputs: mu distance and mu bearing errors (one per sample), then
+  // three disturbances held over a period at their value at its start:
+  // on ds' and dtheta' (the leader's speed and course errors) and on dpsi'
+  // (beta'). Carried through the chain exactly, so the samples see them
+  // as the state does; their change inside a period is in w.
   m.step = [h, k, mu, chain](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
-    Eigen::MatrixXd A0, B0, Phi, Gam;
+    Eigen::MatrixXd A0, B0, Phi, Gam, Gd, unused;
     chain(p[2], p[0], p[1], A0, B0);
+    Eigen::MatrixXd Bd = Eigen::MatrixXd::Zero(5, 3);
+    Bd(0, 0) = 1;
+    Bd(2, 1) = 1;
+    Bd(3, 2) = 1;
     A = Eigen::MatrixXd::Zero(9, 9);
-    E = Eigen::MatrixXd::Zero(9, 2 * mu);
+    E = Eigen::MatrixXd::Zero(9, 2 * mu + 3);
     discretize_nilpotent(A0, B0, h, Phi, Gam);
+    discretize_nilpotent(A0, Bd, h, unused, Gd);
     A.block(0, 0, 5, 5) = Phi;
     A.block(0, 5, 5, 2) = Gam;
-    Eigen::RowVectorXd S_s = Eigen::RowVectorXd::Zero(7), O_s = S_s, S_t = S_s, O_t = S_s;
+    E.block(0, 2 * mu, 5, 3) = Gd;
+    Eigen::RowVectorXd S_s = Eigen::RowVectorXd::Zero(10), O_s = S_s, S_t = S_s, O_t = S_s;
     for (int nu = 0; nu < mu; ++nu) {
-      discretize_nilpotent(A0, B0, h * (nu + 1) / mu, Phi, Gam);
-      Eigen::RowVectorXd row_s(7), row_t(7);
-      row_s << Phi.row(0), Gam.row(0);
-      row_t << Phi.row(2), Gam.row(2);
+      const double tau = h * (nu + 1) / mu;
+      discretize_nilpotent(A0, B0, tau, Phi, Gam);
+      discretize_nilpotent(A0, Bd, tau, unused, Gd);
+      Eigen::RowVectorXd row_s(10), row_t(10);
+      row_s << Phi.row(0), Gam.row(0), Gd.row(0);
+      row_t << Phi.row(2), Gam.row(2), Gd.row(2);
       S_s += k.lambda_s[nu] * row_s;
       O_s += k.a_s[nu] * row_s;
       S_t += k.lambda_theta[nu] * row_t;
@@ -312,17 +335,26 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
       E(5, nu) = k.k1 * k.lambda_s[nu] + k.k2 * k.a_s[nu];
       E(6, mu + nu) = k.k3 * k.lambda_theta[nu] + k.k4 * k.a_theta[nu];
     }
-    A.block(7, 0, 1, 7) = O_s;
+    A.block(7, 0, 1, 7) = O_s.head(7);
     A(7, 7) = k.b_s;
-    A.block(8, 0, 1, 7) = O_t;
+    A.block(8, 0, 1, 7) = O_t.head(7);
     A(8, 8) = k.b_theta;
-    A.block(5, 0, 1, 7) = k.k1 * S_s + k.k2 * O_s;
+    A.block(5, 0, 1, 7) = (k.k1 * S_s + k.k2 * O_s).head(7);
     A(5, 7) = k.k2 * k.b_s;
-    A.block(6, 0, 1, 7) = k.k3 * S_t + k.k4 * O_t;
+    A.block(6, 0, 1, 7) = (k.k3 * S_t + k.k4 * O_t).head(7);
     A(6, 8) = k.k4 * k.b_theta;
+    E.block(7, 2 * mu, 1, 3) = O_s.tail(3);
+    E.block(8, 2 * mu, 1, 3) = O_t.tail(3);
+    E.block(5, 2 * mu, 1, 3) = (k.k1 * S_s + k.k2 * O_s).tail(3);
+    E.block(6, 2 * mu, 1, 3) = (k.k3 * S_t + k.k4 * O_t).tail(3);
   };
-  m.noise = Eigen::VectorXd(2 * mu);
-  m.noise << Eigen::VectorXd::Constant(mu, box.measurement.distance), Eigen::VectorXd::Constant(mu, box.measurement.bearing);
+  const double leader_du = leader.bound("du"), leader_psi = leader.bound("psi");
+  const double u_hi = box.speed.hi + leader_du;
+  m.noise = Eigen::VectorXd(2 * mu + 3);
+  m.noise << Eigen::VectorXd::Constant(mu, box.measurement.distance), Eigen::VectorXd::Constant(mu, box.measurement.bearing),
+      std::abs(cphi) * leader_du + u_hi * std::abs(sphi) * leader_psi,
+      (std::abs(sphi) * leader_du + u_hi * std::abs(cphi) * leader_psi) / s_star + box.side_slip_rate,
+      box.side_slip_rate;
   m.force_row = Eigen::RowVectorXd::Zero(9);
   m.force_row(5) = 1;
   m.torque_row = Eigen::RowVectorXd::Zero(9);
@@ -332,47 +364,51 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
   // The handover set must contain the absorbing set, or the follower would gather again.
   m.limits = {{0, 4 * g.gathering.handover_ds}, {2, 4 * g.gathering.handover_dtheta}};
   m.subsystems = {9};
-  const double leader_dr = leader.bound("dr"), leader_force = leader.force_share * g.saturation.force;
-  const double leader_du = leader.bound("du");
-  m.remainder = [t, box, h, k, mu, chain, cphi, sphi, s_star, leader_dr, leader_force,
-                 leader_du](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+  // How fast the held disturbances can move: the leader's speed error by
+  // its feedback force (and drag mismatch), its course error by its dr bound.
+  const BoxTerms lt(box);
+  const double leader_du_rate = lt.a_u.hi * (leader.force_share * g.saturation.force +
+                                             lt.surge_mismatch(u_hi, lt.sway(leader.bound("dr") + box.curvature * u_hi)));
+  const double leader_psi_rate = leader.bound("dr");
+  m.remainder = [t, box, h, k, mu, chain, cphi, sphi, s_star, leader_du, leader_psi, leader_du_rate,
+                 leader_psi_rate](const Eigen::VectorXd& e) -> Eigen::VectorXd {
     const double F = e(5), G = e(6);
     const double beta_rate = box.side_slip_rate;
-    const double omega_l = leader_dr + box.leader_curvature * (box.speed.hi + leader_du);
     // Intra-period bounds of x, by a monotone fixed point.
     Eigen::VectorXd x = e.head(5);
-    double u_lo = 0, u_hi = 0, v = 0, beta = 0, surge = 0, yaw = 0, w_s = 0, w_t = 0;
+    Eigen::VectorXd w(5), held(5);
     Eigen::MatrixXd A0, B0;
-    chain(box.speed.hi + leader_du, t.a_u.hi, t.a_r.hi, A0, B0);
+    chain(box.speed.hi, t.a_u.hi, t.a_r.hi, A0, B0);
     const Eigen::MatrixXd A0_abs = A0.cwiseAbs();
+    const double u_top = box.speed.hi + leader_du;
+    held << std::abs(cphi) * leader_du + u_top * std::abs(sphi) * leader_psi, 0,
+        (std::abs(sphi) * leader_du + u_top * std::abs(cphi) * leader_psi) / s_star + beta_rate, beta_rate, 0;
     bool closed = false;
     for (int it = 0; it < 200 && !closed; ++it) {
-      u_lo = box.speed.lo - leader_du - x(1);
-      u_hi = box.speed.hi + leader_du + x(1);
+      const double u_lo = box.speed.lo - x(1), u_hi = box.speed.hi + x(1);
       if (u_lo <= 0.1 || x(0) >= 0.5 * s_star || x(2) > 0.5 || x(3) > 0.5) return invalid(9);
-      v = t.sway(x(4) + beta_rate);
+      const double v = t.sway(x(4) + beta_rate);
       if (!std::isfinite(v)) return invalid(9);
-      beta = std::atan(v / u_lo);
-      surge = t.surge_mismatch(u_hi, v);
-      yaw = t.yaw_mismatch(u_hi, v, x(4));
-      // ds' and dtheta' beyond their linear parts: second-order geometry,
-      // side-slip in the course, 1/s against 1/s*.
-      const double dchi = x(3) + beta;
-      w_s = x(1) * x(2) + u_hi * (x(2) * x(2) + (x(2) + dchi) * (x(2) + dchi)) / 2 + u_hi * std::abs(sphi) * beta;
-      const double lin_t = (std::abs(sphi) * x(1) + u_hi * std::abs(cphi) * dchi) / s_star;
-      w_t = (w_s + lin_t * x(0)) / (s_star - x(0)) + u_hi * std::abs(cphi) * beta / s_star + beta_rate;
-      Eigen::VectorXd w(5);
-      w << w_s, t.a_u.hi * (surge + leader_force + surge) + v * beta_rate * u_hi / u_lo, w_t, omega_l,
-          t.a_r.hi * yaw;
-      Eigen::VectorXd rate = A0_abs * x + B0.cwiseAbs() * Eigen::Vector2d(F, G) + w;
-      const Eigen::VectorXd next = e.head(5) + h * rate;
+      // Beyond the linear parts and the held disturbances: second-order
+      // geometry in the relative speed and course, 1/s against 1/s*, the
+      // disturbances' change inside the period (at most h times their rate).
+      const double dv = x(1) + leader_du, dchi = x(3) + leader_psi;
+      const double second = dv * x(2) + u_hi * (x(2) * x(2) + (x(2) + dchi) * (x(2) + dchi)) / 2;
+      const double lin_t = (std::abs(sphi) * dv + u_hi * std::abs(cphi) * dchi) / s_star;
+      const double drift_s = h * (std::abs(cphi) * leader_du_rate + u_hi * std::abs(sphi) * leader_psi_rate);
+      const double drift_t = h * (std::abs(sphi) * leader_du_rate + u_hi * std::abs(cphi) * leader_psi_rate) / s_star;
+      w(0) = second + drift_s;
+      w(2) = (second + lin_t * x(0)) / (s_star - x(0)) + drift_t;
+      w(1) = t.a_u.hi * t.surge_mismatch(u_hi, v) + v * beta_rate * u_hi / u_lo;
+      w(3) = 0;  // beta' is held (its change is covered by the bound itself)
+      w(4) = t.a_r.hi * t.yaw_mismatch(u_hi, v, x(4));
+      const Eigen::VectorXd next =
+          e.head(5) + h * (A0_abs * x + B0.cwiseAbs() * Eigen::Vector2d(F, G) + w + held);
       closed = (next - x).cwiseAbs().maxCoeff() < 1e-13;
       x = next;
       if (!x.allFinite() || x.maxCoeff() > 1e3) return invalid(9);
     }
     if (!closed) return invalid(9);
-    Eigen::VectorXd w(5);
-    w << w_s, t.a_u.hi * (2 * surge + leader_force) + v * beta_rate * u_hi / u_lo, w_t, omega_l, t.a_r.hi * yaw;
     Eigen::VectorXd out = Eigen::VectorXd::Zero(9);
     out.head(5) = abs_integral(A0_abs, h) * w;
     // The samples inside the period carry the remainder too, and with them
@@ -391,10 +427,17 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
 
 namespace {
 
+// How fast the gathering commands move (set by the outer comparison system).
+struct CommandRates {
+  double speed = 0;   // m/s^2
+  double course = 0;  // rad/s
+};
+
 // The inner loops of gathering: speed (du = u - u_cmd) under F = k2 du and
 // course (chi = course - course_cmd, r) under G = k4 chi + k5 r. Their
-// commands move at the samples; the moves are in w.
-SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox& box) {
+// commands move at the samples, by at most h times `rates` (in w).
+SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox& box,
+                                   std::shared_ptr<const CommandRates> rates) {
   SampledModel m;
   m.law = Law::gathering;
   m.states = {"du", "chi", "r"};
@@ -428,18 +471,20 @@ SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox
   m.force_sat = g.saturation.force;
   m.torque_sat = g.saturation.torque;
   m.subsystems = {1, 2};
+  m.lifts = {};  // the outer comparison system steps period by period
   const control::GatheringParams gp = g.gathering;
-  m.remainder = [t, box, h, k, gp](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+  const control::Saturation sat = g.saturation;
+  m.remainder = [t, box, h, k, gp, sat, rates](const Eigen::VectorXd& e) -> Eigen::VectorXd {
     const double u_hi = box.speed.hi + gp.max_extra_speed + e(0);
-    const double r = e(2) + h * t.a_r.hi * 2 * 160;  // intra-period growth, torque at most 2 G_s (feedback + mismatch)
+    const double G = std::min(sat.torque, std::abs(k.k4) * (e(1) + box.measurement.psi) +
+                                              std::abs(k.k5) * (e(2) + box.measurement.dr));
+    const double r = e(2) + h * t.a_r.hi * G + rates->course;  // intra-period, and the course command's own turn
     const double v = t.sway(r + box.side_slip_rate);
     if (!std::isfinite(v) || e(1) > 0.5) return invalid(3);
     Eigen::VectorXd w(3);
-    // The speed command moves by gamma times the gap's change in one period.
-    w(0) = h * t.a_u.hi * t.surge_mismatch(u_hi, v) + gp.speed_gain * h * (u_hi + gp.max_extra_speed);
-    // The line-of-sight course moves at most v_t / lookahead; side-slip moves the course.
     const double r_w = h * t.a_r.hi * t.yaw_mismatch(u_hi, v, r);
-    w(1) = h * (std::hypot(u_hi, v) / gp.lookahead + box.side_slip_rate) + h * r_w / 2;
+    w(0) = h * (t.a_u.hi * t.surge_mismatch(u_hi, v) + rates->speed);
+    w(1) = h * (rates->course + box.side_slip_rate) + h * r_w / 2;
     w(2) = r_w;
     return w;
   };
@@ -449,7 +494,14 @@ SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox
 }  // namespace
 
 LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& box) {
-  LawCertificate cert = certify(gathering_inner_model(g, box));
+  auto rates = std::make_shared<CommandRates>();
+  const control::GatheringParams& gp = g.gathering;
+  const double h = g.h, L = gp.lookahead;
+  const double v_max = box.speed.hi + gp.max_extra_speed;  // fastest the follower is asked to go
+  // The inner certificate for still commands (its T serves the whole
+  // approach), then the comparison system driven by the commands' rates.
+  const SampledModel inner = gathering_inner_model(g, box, rates);
+  LawCertificate cert = certify(inner);
   if (!cert.valid) return cert;
   const LawCertificate pf = certify(path_following_model(g, box));
   if (!pf.valid) {
@@ -457,53 +509,56 @@ LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& 
     cert.reason = "needs a valid path-following certificate for the leader";
     return cert;
   }
-  // Worst-case comparison system of the offsets from the slot: |a| along,
-  // |c| across. The follower's speed is the leader's plus min(gamma |a|, cap)
-  // less the speed error; its course is the line of sight onto the approach
-  // line, atan(c / L), give or take the course error and the leader's.
-  const control::GatheringParams& gp = g.gathering;
+  const std::vector<int> ones(3, 1);
+  const Eigen::MatrixXd V_to_e = block_norm_map(cert.T.inverse(), ones, cert.blocks);
+  const Eigen::MatrixXd T_to_V = block_norm_map(cert.T, cert.blocks, ones);
+  Eigen::VectorXd c_noise;
+  const Eigen::MatrixXd M = comparison_matrix(inner, cert.T, cert.blocks, &c_noise);
   const control::Slot slot = control::Slot::left();
-  const double h = g.h, L = gp.lookahead;
-  const double eps_u = cert.bound("du");
-  // The follower's course against the leader's: its own course error and
-  // the leader's heading error (side-slip included in both courses).
-  const double eps_chi = cert.bound("chi") + pf.bound("psi");
-  // Inside this distance of the slot the keeping law's admissible set holds:
-  // |s - s*| <= rho, |theta - theta*| <= asin(rho / s*) + eps_chi, and the
-  // follower is within 2 handover_ds of the slot point.
-  const double room = gp.handover_dtheta - eps_chi;
-  if (room <= 0 || eps_u >= gp.speed_gain * gp.handover_ds) {
-    cert.valid = false;
-    cert.reason = "the inner loops' errors leave no room inside the handover set";
-    return cert;
-  }
-  const double rho = 0.999 * std::min(gp.handover_ds, slot.distance * std::sin(room));
   int worst = 0;
+  // Worst-case comparison system of the offsets from the slot, |a| along and
+  // |c| across, together with the inner loops' V: the follower's speed is
+  // the leader's plus min(gamma |a|, cap) less the speed error, its course
+  // the line of sight atan(c / L) give or take its course error and the
+  // leader's heading error. The inner loops start at rest on their commands.
   for (double leader_speed : {box.speed.lo, box.speed.hi}) {
-    for (double cap : {gp.max_extra_speed, 0.5 * leader_speed}) {  // behind, ahead
+    for (bool behind : {true, false}) {
+      const double cap = behind ? gp.max_extra_speed : 0.5 * leader_speed;
       double a = box.gathering_along, c = box.gathering_across;
+      rates->speed = rates->course = 0;
+      Eigen::VectorXd V = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(cert.blocks.size()));
       int k = 0;
-      for (; std::hypot(a, c) > rho; ++k) {
-        if (k > 1000000) {
+      for (;; ++k) {
+        const Eigen::VectorXd e = V_to_e * V;
+        const double eps_u = e(0), eps_chi = e(1) + pf.bound("psi");
+        const double room = gp.handover_dtheta - eps_chi;
+        const double rho_h = room > 0 ? 0.999 * std::min(gp.handover_ds, slot.distance * std::sin(room)) : 0.0;
+        if (k > 0 && std::hypot(a, c) <= rho_h) break;
+        if (k > 200000) {
           cert.valid = false;
           cert.reason = "the gathering comparison system does not reach the admissible set";
           return cert;
         }
         const double extra = std::min(gp.speed_gain * a, cap);
-        const double speed = leader_speed + (cap == gp.max_extra_speed ? extra : -extra);
+        const double speed = behind ? leader_speed + extra : leader_speed - extra;
         const double los = std::atan2(c, L);
-        // Worst case: the errors slow the closing along and across.
-        const double along_rate = cap == gp.max_extra_speed
-                                      ? (speed - eps_u) * std::cos(los + eps_chi) - leader_speed
-                                      : leader_speed - (speed + eps_u) * std::cos(std::max(0.0, los - eps_chi));
-        const double across_rate = (speed - eps_u) * std::sin(std::max(0.0, los - eps_chi)) - speed * std::sin(eps_chi);
-        a = std::max(0.0, a - h * along_rate);
-        c = std::max(0.0, c - h * across_rate);
-        if (along_rate <= 0 && across_rate <= 0 && a > rho) {
+        const double along_rate = behind ? (speed - eps_u) * std::cos(los + eps_chi) - leader_speed
+                                         : leader_speed - (speed + eps_u) * std::cos(std::max(0.0, los - eps_chi));
+        const double across_rate =
+            (speed - eps_u) * std::sin(std::max(0.0, los - eps_chi)) - (speed + eps_u) * std::sin(eps_chi);
+        // The commands' rates for the next period.
+        const double c_rate = v_max * std::min(1.0, std::sin(los + eps_chi));
+        rates->speed = gp.speed_gain * (std::abs(along_rate) + eps_u);
+        rates->course = L * c_rate / (L * L + c * c);
+        const Eigen::VectorXd w = inner.remainder(e);
+        if (!w.allFinite()) {
           cert.valid = false;
-          cert.reason = "the gathering comparison system stalls outside the admissible set";
+          cert.reason = "the inner loops leave the region where their remainder bounds hold";
           return cert;
         }
+        V = M * V + c_noise + T_to_V * w;
+        a = std::max(0.0, a - h * along_rate);
+        c = std::max(0.0, c - h * across_rate);
       }
       worst = std::max(worst, k);
     }
@@ -515,7 +570,7 @@ LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& 
 std::vector<LawCertificate> certify_all(const control::Gains& g, const UncertaintyBox& box) {
   std::vector<LawCertificate> out;
   out.push_back(certify(path_following_model(g, box)));
-  const LawCertificate& leader = out.front();
+  const LawCertificate leader = out.front();  // a copy: out grows below
   if (leader.valid) {
     out.push_back(certify(formation_model(g, box, leader)));
     out.push_back(certify(avoidance_model(g, box, leader)));

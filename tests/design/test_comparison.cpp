@@ -159,8 +159,31 @@ TEST(Design, UncertaintyFileErrorsNameTheKey) {
   t = good + "extra: 1\n";
   EXPECT_NE(message(t).find("unknown key 'extra'"), std::string::npos) << message(t);
   t = good;
-  t.replace(t.find("speed: [1.0, 2.0]"), 17, "speed: [2.0, 1.0]");
+  t.replace(t.find("speed: [1.4, 1.6]"), 17, "speed: [1.6, 1.4]");
   EXPECT_NE(message(t).find("speed"), std::string::npos) << message(t);
+}
+
+}  // namespace
+}  // namespace shoal::design
+
+namespace shoal::design {
+namespace {
+
+// The lifted certificate of the shipped path-following gains: shrinking the
+// box about its center never enlarges a bound (the center of A is fixed,
+// the radius and every remainder term shrink with the box).
+TEST(Design, LiftedBoundsShrinkWithTheBox) {
+  const control::Gains g = control::load_gains(SHOAL_SOURCE_DIR "/models/gains/synthesized_reduced.yaml");
+  const UncertaintyBox box =
+      load_uncertainty(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv_reduced.yaml", paper_auv());
+  const LawCertificate full = certify_lifted(path_following_model(g, box), 100, 1);
+  ASSERT_TRUE(full.valid) << full.reason;
+  for (double f : {0.75, 0.5, 0.25, 0.0}) {
+    const LawCertificate c = certify_lifted(path_following_model(g, box.scaled(f)), 100, 1);
+    ASSERT_TRUE(c.valid) << f << ": " << c.reason;
+    for (Eigen::Index i = 0; i < c.bounds.size(); ++i)
+      EXPECT_LE(c.bounds(i), full.bounds(i) * (1 + 1e-9)) << f << " " << c.states[static_cast<std::size_t>(i)];
+  }
 }
 
 }  // namespace

@@ -1,0 +1,296 @@
+#include "design/certificate_io.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "control/key_reader.h"
+#include "design/laws.h"
+
+namespace shoal::design {
+
+namespace {
+
+void emit_matrix(YAML::Emitter& out, const Eigen::MatrixXd& m) {
+  out << YAML::BeginSeq;
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (Eigen::Index j = 0; j < m.cols(); ++j) out << m(i, j);
+    out << YAML::EndSeq;
+  }
+  out << YAML::EndSeq;
+}
+
+void emit_vector(YAML::Emitter& out, const Eigen::VectorXd& v) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (Eigen::Index i = 0; i < v.size(); ++i) out << v(i);
+  out << YAML::EndSeq;
+}
+
+template <class T>
+void emit_list(YAML::Emitter& out, const std::vector<T>& v) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (const T& x : v) out << x;
+  out << YAML::EndSeq;
+}
+
+void emit_gains(YAML::Emitter& out, const control::Gains& g) {
+  out << YAML::Key << "certified" << YAML::Value << g.certified;
+  out << YAML::Key << "h" << YAML::Value << g.h;
+  out << YAML::Key << "nominal_speed" << YAML::Value << g.nominal_speed;
+  out << YAML::Key << "saturation" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "force" << YAML::Value << g.saturation.force;
+  out << YAML::Key << "torque" << YAML::Value << g.saturation.torque << YAML::EndMap;
+  const auto& p = g.path_following;
+  out << YAML::Key << "path_following" << YAML::Value << YAML::BeginMap;
+  for (const auto& [k, v] : {std::pair{"k1", p.k1}, {"k2", p.k2}, {"k3", p.k3}, {"k4", p.k4}, {"k5", p.k5},
+                             {"k6", p.k6}, {"s1_limit", p.s1_limit}, {"y1_limit", p.y1_limit},
+                             {"ds_limit", p.ds_limit}})
+    out << YAML::Key << k << YAML::Value << v;
+  out << YAML::EndMap;
+  const auto& f = g.formation;
+  out << YAML::Key << "formation" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "k1" << YAML::Value << f.k1 << YAML::Key << "k2" << YAML::Value << f.k2;
+  out << YAML::Key << "k3" << YAML::Value << f.k3 << YAML::Key << "k4" << YAML::Value << f.k4;
+  out << YAML::Key << "mu" << YAML::Value << f.mu;
+  out << YAML::Key << "lambda_s" << YAML::Value;
+  emit_list(out, f.lambda_s);
+  out << YAML::Key << "lambda_theta" << YAML::Value;
+  emit_list(out, f.lambda_theta);
+  out << YAML::Key << "a_s" << YAML::Value;
+  emit_list(out, f.a_s);
+  out << YAML::Key << "a_theta" << YAML::Value;
+  emit_list(out, f.a_theta);
+  out << YAML::Key << "b_s" << YAML::Value << f.b_s << YAML::Key << "b_theta" << YAML::Value << f.b_theta;
+  out << YAML::EndMap;
+  const auto& a = g.gathering;
+  out << YAML::Key << "gathering" << YAML::Value << YAML::BeginMap;
+  for (const auto& [k, v] : {std::pair{"speed_gain", a.speed_gain}, {"max_extra_speed", a.max_extra_speed},
+                             {"handover_ds", a.handover_ds}, {"handover_dtheta", a.handover_dtheta},
+                             {"lookahead", a.lookahead}})
+    out << YAML::Key << k << YAML::Value << v;
+  out << YAML::EndMap;
+}
+
+void emit_law(YAML::Emitter& out, const LawCertificate& c) {
+  out << YAML::Key << law_name(c.law) << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "valid" << YAML::Value << c.valid;
+  if (!c.valid) out << YAML::Key << "reason" << YAML::Value << c.reason;
+  out << YAML::Key << "lift" << YAML::Value << c.lift;
+  out << YAML::Key << "subdivisions" << YAML::Value << c.subdivisions;
+  out << YAML::Key << "states" << YAML::Value;
+  emit_list(out, c.states);
+  out << YAML::Key << "blocks" << YAML::Value;
+  emit_list(out, c.blocks);
+  out << YAML::Key << "T" << YAML::Value;
+  emit_matrix(out, c.T);
+  out << YAML::Key << "M" << YAML::Value;
+  emit_matrix(out, c.M);
+  out << YAML::Key << "c" << YAML::Value;
+  emit_vector(out, c.c);
+  out << YAML::Key << "rho" << YAML::Value << c.rho;
+  out << YAML::Key << "absorbing" << YAML::Value;
+  emit_vector(out, c.absorbing);
+  out << YAML::Key << "bounds" << YAML::Value << YAML::BeginMap;
+  for (std::size_t i = 0; i < c.states.size() && static_cast<Eigen::Index>(i) < c.bounds.size(); ++i)
+    out << YAML::Key << c.states[i] << YAML::Value << c.bounds(static_cast<Eigen::Index>(i));
+  out << YAML::EndMap;
+  out << YAML::Key << "force_share" << YAML::Value << c.force_share;
+  out << YAML::Key << "torque_share" << YAML::Value << c.torque_share;
+  if (c.law == Law::gathering) out << YAML::Key << "periods" << YAML::Value << c.periods;
+  out << YAML::EndMap;
+}
+
+Eigen::MatrixXd read_matrix(control::KeyReader& r, const std::string& key) {
+  const YAML::Node n = r.node()[key];
+  r.mark_read(key);
+  if (!n || !n.IsSequence()) r.fail(n ? n : r.node(), fmt::format("'{}' must be a list of rows", r.path_of(key)));
+  const auto rows = static_cast<Eigen::Index>(n.size());
+  const auto cols = rows ? static_cast<Eigen::Index>(n[0].size()) : 0;
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const YAML::Node row = n[static_cast<std::size_t>(i)];
+    if (!row.IsSequence() || static_cast<Eigen::Index>(row.size()) != cols)
+      r.fail(row, fmt::format("'{}' row {} must have {} numbers", r.path_of(key), i + 1, cols));
+    for (Eigen::Index j = 0; j < cols; ++j) {
+      try {
+        m(i, j) = row[static_cast<std::size_t>(j)].as<double>();
+      } catch (const YAML::Exception&) {
+        r.fail(row, fmt::format("'{}' must hold numbers", r.path_of(key)));
+      }
+    }
+  }
+  return m;
+}
+
+Eigen::VectorXd read_vector(control::KeyReader& r, const std::string& key) {
+  const YAML::Node n = r.node()[key];
+  if (!n || !n.IsSequence()) {
+    r.mark_read(key);
+    r.fail(n ? n : r.node(), fmt::format("'{}' must be a list of numbers", r.path_of(key)));
+  }
+  const auto v = r.numbers(key, n.size());
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+std::vector<std::string> read_names(control::KeyReader& r, const std::string& key) {
+  const YAML::Node n = r.node()[key];
+  r.mark_read(key);
+  if (!n || !n.IsSequence()) r.fail(n ? n : r.node(), fmt::format("'{}' must be a list of names", r.path_of(key)));
+  std::vector<std::string> out;
+  for (const auto& x : n) out.push_back(x.as<std::string>());
+  return out;
+}
+
+LawCertificate read_law(control::KeyReader r, Law law) {
+  LawCertificate c;
+  c.law = law;
+  c.valid = r.flag("valid");
+  if (r.has("reason")) {
+    r.mark_read("reason");
+    c.reason = r.node()["reason"].as<std::string>();
+  }
+  c.lift = static_cast<int>(r.number("lift", 1, 100000));
+  c.subdivisions = static_cast<int>(r.number("subdivisions", 1, 64));
+  c.states = read_names(r, "states");
+  const auto n = static_cast<Eigen::Index>(c.states.size());
+  {
+    const YAML::Node b = r.node()["blocks"];
+    const auto v = r.numbers("blocks", b && b.IsSequence() ? b.size() : 0);
+    int total = 0;
+    for (double x : v) {
+      c.blocks.push_back(static_cast<int>(x));
+      total += static_cast<int>(x);
+    }
+    if (total != n) r.fail(b, fmt::format("'{}' must sum to the number of states", r.path_of("blocks")));
+  }
+  c.T = read_matrix(r, "T");
+  if (c.T.rows() != n || c.T.cols() != n) r.fail(r.node()["T"], fmt::format("'{}' must be {} x {}", r.path_of("T"), n, n));
+  c.M = read_matrix(r, "M");
+  c.c = read_vector(r, "c");
+  c.rho = r.number("rho", 0, 1e9);
+  c.absorbing = read_vector(r, "absorbing");
+  {
+    control::KeyReader b = r.child("bounds");
+    c.bounds = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index i = 0; i < n; ++i) c.bounds(i) = b.number(c.states[static_cast<std::size_t>(i)], 0, 1e9);
+    b.done();
+  }
+  c.force_share = r.number("force_share", 0, 1e9);
+  c.torque_share = r.number("torque_share", 0, 1e9);
+  if (law == Law::gathering) c.periods = static_cast<int>(r.number("periods", 0, 1e9));
+  r.done();
+  return c;
+}
+
+// a <= b up to a relative tolerance for roundoff across compilers.
+bool no_larger(double a, double b) { return a <= b * (1 + 1e-6) + 1e-12; }
+
+}  // namespace
+
+std::string write_gains_file(const control::Gains& g, const CertificateFile& cert, const UncertaintyBox& box) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(12);
+  out << YAML::BeginMap;
+  emit_gains(out, g);
+  out << YAML::Key << "certificate" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "vehicle" << YAML::Value << cert.vehicle;
+  out << YAML::Key << "uncertainty" << YAML::Value << cert.uncertainty;
+  out << YAML::Key << "box" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "coefficients" << YAML::Value << YAML::BeginMap;
+  for (std::size_t i = 0; i < box.names.size(); ++i) out << YAML::Key << box.names[i] << YAML::Value << box.relative[i];
+  out << YAML::EndMap;
+  out << YAML::Key << "speed" << YAML::Value << YAML::Flow << YAML::BeginSeq << box.speed.lo << box.speed.hi
+      << YAML::EndSeq;
+  out << YAML::Key << "curvature" << YAML::Value << box.curvature;
+  out << YAML::Key << "leader_curvature" << YAML::Value << box.leader_curvature;
+  const MeasurementBounds& m = box.measurement;
+  out << YAML::Key << "measurement" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  for (const auto& [k, v] : {std::pair{"s1", m.s1}, {"y1", m.y1}, {"psi", m.psi}, {"du", m.du}, {"dr", m.dr},
+                             {"distance", m.distance}, {"bearing", m.bearing}})
+    out << YAML::Key << k << YAML::Value << v;
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+  out << YAML::Key << "laws" << YAML::Value << YAML::BeginMap;
+  for (const LawCertificate& c : cert.laws) emit_law(out, c);
+  out << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  return "# Written by `shoal design synth`: gains with the certificate they were\n"
+         "# synthesized with (docs/design.md). `shoal design check` recomputes it.\n" +
+         std::string(out.c_str()) + "\n";
+}
+
+std::optional<CertificateFile> parse_certificate(const std::string& text, const std::string& source) {
+  const YAML::Node root = control::load_yaml_text(text, source);
+  if (!root.IsMap() || !root["certificate"]) return std::nullopt;
+  control::KeyReader r(source, root["certificate"], "certificate");
+  CertificateFile f;
+  r.mark_read("vehicle");
+  r.mark_read("uncertainty");
+  r.mark_read("box");  // an echo for people; check uses the uncertainty file itself
+  if (!r.has("vehicle") || !r.has("uncertainty"))
+    r.fail(r.node(), "missing key 'certificate.vehicle' or 'certificate.uncertainty'");
+  f.vehicle = r.node()["vehicle"].as<std::string>();
+  f.uncertainty = r.node()["uncertainty"].as<std::string>();
+  control::KeyReader laws = r.child("laws");
+  for (Law l : {Law::path_following, Law::formation, Law::avoidance, Law::gathering})
+    f.laws.push_back(read_law(laws.child(law_name(l)), l));
+  laws.done();
+  r.done();
+  return f;
+}
+
+std::vector<CheckResult> check_certificates(const control::Gains& g, const UncertaintyBox& box,
+                                            const CertificateFile* stored) {
+  std::vector<CheckResult> out;
+  if (!stored) {
+    for (const LawCertificate& c : certify_all(g, box)) {
+      CheckResult r;
+      r.law = c.law;
+      r.ok = c.valid;
+      r.why = c.reason;
+      r.recomputed = c;
+      out.push_back(r);
+    }
+    return out;
+  }
+  auto redo = [&](const SampledModel& m, const LawCertificate& s) {
+    return s.lift > 1 ? certify_lifted(m, s.lift, s.subdivisions) : certify_with(m, s.T, s.blocks);
+  };
+  LawCertificate pf;
+  for (const LawCertificate& s : stored->laws) {
+    CheckResult r;
+    r.law = s.law;
+    switch (s.law) {
+      case Law::path_following: r.recomputed = pf = redo(path_following_model(g, box), s); break;
+      case Law::formation: r.recomputed = redo(formation_model(g, box, pf), s); break;
+      case Law::avoidance: r.recomputed = redo(avoidance_model(g, box, pf), s); break;
+      case Law::gathering: r.recomputed = certify_gathering(g, box); break;
+    }
+    const LawCertificate& c = r.recomputed;
+    if ((s.law == Law::formation || s.law == Law::avoidance) && !pf.valid) {
+      r.why = "the leader's path-following certificate does not hold";
+    } else if (!c.valid) {
+      r.why = c.reason;
+    } else if (!s.valid) {
+      r.why = "the stored certificate says it is not valid";
+    } else if (!no_larger(c.rho, s.rho)) {
+      r.why = fmt::format("rho(M) = {:.6g}, stored {:.6g}", c.rho, s.rho);
+    } else if (s.law == Law::gathering && c.periods > s.periods) {
+      r.why = fmt::format("{} periods to the admissible set, stored {}", c.periods, s.periods);
+    } else {
+      r.ok = true;
+      for (Eigen::Index i = 0; i < c.bounds.size() && i < s.bounds.size(); ++i)
+        if (!no_larger(c.bounds(i), s.bounds(i))) {
+          r.ok = false;
+          r.why = fmt::format("bound on {} is {:.6g}, stored {:.6g}", c.states[static_cast<std::size_t>(i)],
+                              c.bounds(i), s.bounds(i));
+          break;
+        }
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace shoal::design

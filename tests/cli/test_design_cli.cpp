@@ -1,0 +1,75 @@
+// `shoal design check|verify` as users meet them: a certificate that holds
+// passes, a destabilizing gain set is refused with rho(M) >= 1 reported and
+// exit 1, bad input is one message and exit 2.
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_util.h"
+
+namespace {
+
+using shoal::test::run_shoal;
+
+const std::string kRoot = SHOAL_SOURCE_DIR;
+const std::string kShipped = kRoot + "/models/gains/synthesized_reduced.yaml";
+
+TEST(DesignCli, ShippedPathFollowingCertificateRechecks) {
+  const auto r = run_shoal("design check " + kShipped + " --json");
+  // The other three laws do not certify yet (docs/design.md): exit 1.
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["laws"][0]["law"], "path_following") << r.out;
+  EXPECT_TRUE(j["laws"][0]["valid"].get<bool>()) << r.out;
+  EXPECT_TRUE(j["laws"][0]["ok"].get<bool>()) << r.out;
+  EXPECT_LT(j["laws"][0]["rho"].get<double>(), 1.0);
+  EXPECT_GT(j["laws"][0]["bounds"]["y1"].get<double>(), 0.0);
+}
+
+TEST(DesignCli, DestabilizingGainsAreRefusedWithRhoReported) {
+  std::ifstream in(kRoot + "/models/gains/hand_tuned.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  // k1 > 0 pushes the vehicle away from its target.
+  text = std::regex_replace(text, std::regex(R"(\n  k1: -219)"), "\n  k1: 400");
+  const auto path = shoal::test::cli_scratch("destabilizing.yaml");
+  std::ofstream(path) << text;
+  const auto r = run_shoal("design check " + path.string() + " --uncertainty " + kRoot +
+                           "/models/uncertainty/paper_auv_reduced.yaml");
+  EXPECT_EQ(r.code, 1) << r.err;
+  const std::smatch m = [&] {
+    std::smatch s;
+    std::regex_search(r.out, s, std::regex(R"(path_following\s+NOT certified\s+rho\(M\) ([0-9.]+))"));
+    return s;
+  }();
+  ASSERT_EQ(m.size(), 2u) << r.out;
+  EXPECT_GE(std::stod(m[1].str()), 1.0) << r.out;
+  EXPECT_NE(r.out.find(">= 1: no robust dissipativity"), std::string::npos) << r.out;
+}
+
+TEST(DesignCli, BadUncertaintyFileIsOneMessageAndExitTwo) {
+  std::ifstream in(kRoot + "/models/uncertainty/paper_auv_reduced.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  text = std::regex_replace(text, std::regex(R"(\n  N_ur: 0.02)"), "\n  N_ur: fast");
+  const auto path = shoal::test::cli_scratch("bad_box.yaml");
+  std::ofstream(path) << text;
+  const auto r = run_shoal("design check " + kRoot + "/models/gains/hand_tuned.yaml --uncertainty " + path.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("coefficients.N_ur"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad_box.yaml"), std::string::npos) << r.err;
+}
+
+TEST(DesignCli, VerifyPathFollowingFindsNoErrorAboveItsBound) {
+  const auto r = run_shoal("design verify " + kShipped + " --law path_following --runs 200 --json");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["passed"].get<bool>()) << r.out;
+  ASSERT_EQ(j["laws"].size(), 1u);
+  EXPECT_EQ(j["laws"][0]["exceedances"].get<int>(), 0) << r.out;
+  for (const auto& v : j["laws"][0]["variables"]) EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>());
+}
+
+}  // namespace
