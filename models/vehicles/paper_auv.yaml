@@ -31,3 +31,10 @@ Y_vv: -394          # kg/m,    Y_v|v|: cross-flow drag, reference table (NPS str
 N_uv: -228          # kg,      r3 x NPS Nv = -7.4e-3
 N_vv: 0             # kg,      N_v|v|: zero, the NPS strip drag has no net yaw moment for a fore-aft symmetric strip
 N_ur: -1934         # kg m,    r4 x NPS Nr = -1.6e-2
+
+# Top surge speed (STAND-IN: the paper gives none). The controllers cancel
+# d_u with their feedforward, so without a bound a feedback term held at +F_s
+# accelerates the vehicle for ever. 3 m/s is below sqrt(F_s / -X_uu) = 3.25 m/s,
+# where F_s alone would balance the drag, and is the speed up to which the
+# integrator's 0.02 s sub-step is justified (docs/vehicle.md).
+max_speed: 3.0      # m/s

@@ -2,9 +2,11 @@
 // Obstacle avoidance in formation: a follower on its own detour keeps only
 // its distance to the leader. It follows the detour under eq. (4) with the k6
 // distance term in the surge feedback, F_s = sat(k1 s1 + k2 du + k6 ds), and
-// its virtual target runs at the leader's speed plus a share of the distance
-// error (the detour is longer than the lane, so a target at the nominal speed
-// would fall behind the leader by the difference).
+// its virtual target keeps up with the leader's progress along the lane (the
+// detour is longer than the lane, so a target at the nominal speed would
+// fall behind the leader by the difference) plus a share of ds. ds is the
+// part of s - s* that its speed can remove (see update()); the detour is
+// flown forwards only.
 #include "control/formation.h"
 #include "control/path_following.h"
 #include "vehicle/integrator.h"
@@ -38,6 +40,7 @@ class FormationAvoider {
   double k6_, ds_limit_;
   GatheringParams g_;
   double s_star_;
+  double max_speed_;
 };
 
 }  // namespace shoal::control

@@ -7,7 +7,10 @@
 namespace shoal::control {
 
 namespace {
-double course(const vehicle::State& x) { return x.psi + std::atan2(x.v, x.u); }
+// psi_W = psi + beta with the laws' side-slip: at rest or astern the course
+// is the heading (atan2(v, u) of a stopped vehicle, u = -0.00, put the slot
+// ahead of its leader).
+double course(const vehicle::State& x) { return x.psi + side_slip(x.u, x.v); }
 
 }  // namespace
 
@@ -25,7 +28,7 @@ guidance::Vec2 slot_point(const vehicle::State& leader, const Slot& slot) {
 }
 
 FormationKeeper::FormationKeeper(const vehicle::Params& follower, const Gains& gains, Slot slot)
-    : params_(&follower), k_(gains.formation), sat_(gains.saturation), slot_(slot) {}
+    : params_(&follower), k_(gains.formation), sat_(gains.saturation), h_(gains.h), slot_(slot) {}
 
 void FormationKeeper::set_slot(Slot slot) { slot_ = slot; }
 
@@ -64,7 +67,7 @@ Command FormationKeeper::update(const vehicle::State& f) {
     n_samples_ = 0;
     const double fs_raw = k_.k1 * ds_ + k_.k2 * z_s_;
     const double gs_raw = k_.k3 * dtheta_ + k_.k4 * z_theta_;
-    return saturated_command(*params_, f, fs_raw, gs_raw, sat_);
+    return saturated_command(*params_, f, fs_raw, gs_raw, sat_, h_);
   }
   // Not enough samples yet (first period in the mode): hold speed and turn rate.
   n_samples_ = 0;

@@ -59,6 +59,7 @@ class FormationKeeper {
   const vehicle::Params* params_;
   FormationGains k_;
   Saturation sat_;
+  double h_;
   Slot slot_;
   std::array<double, kMaxMemory> s_samples_{}, theta_samples_{};
   int n_samples_ = 0;

@@ -8,11 +8,12 @@
 namespace shoal::control {
 
 Gatherer::Gatherer(const vehicle::Params& follower, const Gains& gains, Slot slot)
-    : params_(&follower), k_(gains.path_following), g_(gains.gathering), sat_(gains.saturation), slot_(slot) {}
+    : params_(&follower), k_(gains.path_following), g_(gains.gathering), sat_(gains.saturation), h_(gains.h),
+      slot_(slot) {}
 
 Command Gatherer::update(const vehicle::State& leader, const vehicle::State& f, double leader_speed,
                          const guidance::Vec2* others, int n_others, double keep_clear) {
-  const double leader_course = leader.psi + std::atan2(leader.v, leader.u);
+  const double leader_course = leader.psi + side_slip(leader.u, leader.v);
   const double c = std::cos(leader_course), s = std::sin(leader_course);
   const guidance::Vec2 slot = slot_point(leader, slot_);
   along_ = (f.x - slot.x()) * c + (f.y - slot.y()) * s;
@@ -24,15 +25,36 @@ Command Gatherer::update(const vehicle::State& leader, const vehicle::State& f, 
   const double behind_leader = -((f.x - leader.x) * c + (f.y - leader.y) * s);
   double cross = across_;
   double along_gap = along_;
-  if (follower_side * slot_side < 0 && behind_leader < 2 * slot_.distance) {
-    // Wrong side and not yet well behind: mirror the approach line to the
-    // follower's own side and aim further back, so it drops behind first.
-    cross = follower_side - (-slot_side);
+  if (follower_side * slot_side < 0) {
+    // Wrong side: it drops back to 2 s* behind the slot on its own side and
+    // crosses behind the leader only from there. The speed target stays the
+    // drop-back one until the track is crossed: switched back to the slot's
+    // at the same distance as the aim, the follower sped up, moved ahead of
+    // that distance and dropped back again, period after period (F +-F_s),
+    // and never crossed behind a slow leader.
     along_gap = along_ + 2 * slot_.distance;
+    if (behind_leader < 2 * slot_.distance) cross = follower_side - (-slot_side);  // the mirrored approach line
   }
   double course_cmd = leader_course + std::atan2(-cross, g_.lookahead);
   const double extra = std::clamp(-g_.speed_gain * along_gap, -0.5 * leader_speed, g_.max_extra_speed);
-  double speed_cmd = std::max(0.2, leader_speed + extra);
+  double speed_cmd = std::min(leader_speed + extra, params_->max_speed);
+  // Ahead of where it aims, a follower drops back by going slower than the
+  // slot moves, and from the wrong side it crosses at the slot's pace; a
+  // slot at rest (the group leader waits at the end of its lane) it can
+  // neither drop back from nor cross behind that way (it stopped 2 s* behind
+  // on its own side). So it turns back towards a point 2 s* behind its aim on
+  // the aim's line, or crosses straight to the slot's line 2 s* behind the
+  // slot, and comes in from behind.
+  const double floor = std::min(kMinSpeed, leader_speed);
+  if (leader_speed < kMinSpeed) {
+    const bool crossing = follower_side * slot_side < 0 && behind_leader >= 2 * slot_.distance;
+    const double back = crossing ? along_ + 2 * slot_.distance : along_gap + 2 * slot_.distance;
+    const double off = crossing ? across_ : cross;  // the target's line, across
+    if (crossing || along_gap > g_.handover_ds) {
+      course_cmd = std::atan2(-back * s - off * c, -back * c + off * s);
+      speed_cmd = kMinSpeed;
+    }
+  }
   // Keep clear of the other vehicles: a repulsion added to the commanded
   // direction, growing linearly inside keep_clear, and a slow-down for one ahead.
   guidance::Vec2 dir(std::cos(course_cmd), std::sin(course_cmd));
@@ -46,12 +68,12 @@ Command Gatherer::update(const vehicle::State& leader, const vehicle::State& f, 
     if (away.dot(guidance::Vec2(std::cos(f.psi), std::sin(f.psi))) < 0) slow = std::min(slow, 1.0 - 0.7 * w);
   }
   course_cmd = std::atan2(dir.y(), dir.x());
-  speed_cmd = std::max(0.2, speed_cmd * slow);
+  speed_cmd = std::max(floor, speed_cmd * slow);
 
-  const double course = f.psi + std::atan2(f.v, f.u);
+  const double course = f.psi + side_slip(f.u, f.v);
   const double fs_raw = k_.k2 * (f.u - speed_cmd);
   const double gs_raw = k_.k4 * wrap_angle(course - course_cmd) + k_.k5 * f.r;
-  const Command cmd = saturated_command(*params_, f, fs_raw, gs_raw, sat_);
+  const Command cmd = saturated_command(*params_, f, fs_raw, gs_raw, sat_, h_);
 
   const RelativePose rp = relative_pose(leader, f);
   ready_ = std::abs(rp.s - slot_.distance) < g_.handover_ds &&

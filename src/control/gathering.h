@@ -9,7 +9,8 @@
 // paper's distance and bearing errors are inside the admissible set
 // (|s - s*| < handover_ds, |theta - theta*| < handover_dtheta).
 // If it starts on the wrong side it first drops back behind the leader on
-// its own side, then crosses behind it.
+// its own side, then crosses behind it. Ahead of a slot at rest, it turns
+// back and comes in from behind.
 // Heading and speed use the path-following feedback gains (k2, k4, k5) with
 // the same feedforward (d_u, d_r) and saturation.
 #include "control/formation.h"
@@ -20,6 +21,9 @@ namespace shoal::control {
 
 class Gatherer {
  public:
+  // m/s: the slowest it goes while the slot moves (for steerage), and the
+  // pace at which it turns back when the slot is at rest.
+  static constexpr double kMinSpeed = 0.2;
   Gatherer(const vehicle::Params& follower, const Gains& gains, Slot slot);
   void set_slot(Slot slot) { slot_ = slot; }
 
@@ -40,6 +44,7 @@ class Gatherer {
   PathFollowingGains k_;
   GatheringParams g_;
   Saturation sat_;
+  double h_;
   Slot slot_;
   bool ready_ = false;
   double along_ = 0, across_ = 0;

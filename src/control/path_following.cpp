@@ -1,5 +1,6 @@
 #include "control/path_following.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "control/saturation.h"
@@ -7,23 +8,46 @@
 namespace shoal::control {
 
 namespace {
-// beta' from the model: u' and v' of eq. (2) at the current state and force;
-// 0 where beta itself is taken as 0 (astern or nearly at rest).
+// The fade of the side-slip: 0 up to kSlipFadeFrom, 1 from kSlipFadeTo on,
+// smoothstep (C1) between; w' with it.
+double fade(double u, double* w_dot_du) {
+  const double band = kSlipFadeTo - kSlipFadeFrom;
+  const double z = std::clamp((u - kSlipFadeFrom) / band, 0.0, 1.0);
+  *w_dot_du = 6.0 * z * (1.0 - z) / band;
+  return z * z * (3.0 - 2.0 * z);
+}
+}  // namespace
+
+double side_slip(double u, double v) {
+  double dw = 0;
+  const double w = fade(u, &dw);
+  return w == 0 ? 0.0 : w * std::atan(v / u);
+}
+
+double side_slip_rate(double u, double v, double u_dot, double v_dot) {
+  double dw = 0;
+  const double w = fade(u, &dw);
+  if (w == 0) return 0.0;
+  return dw * u_dot * std::atan(v / u) + w * (u * v_dot - v * u_dot) / (u * u + v * v);
+}
+
+namespace {
+// beta' from the model: u' and v' of eq. (2) at the current state and force.
 double model_beta_dot(const vehicle::Params& p, const vehicle::State& x, double force) {
-  if (x.u <= 0.05) return 0.0;
-  const double speed2 = x.u * x.u + x.v * x.v;
   const double u_dot = (force - vehicle::d_u(p, x.u, x.v)) / p.m_u();
   const double v_dot = -(p.m_ur() * x.u * x.r + vehicle::d_v(p, x.u, x.v)) / p.m_v();
-  return (x.u * v_dot - x.v * u_dot) / speed2;
+  return side_slip_rate(x.u, x.v, u_dot, v_dot);
 }
 }  // namespace
 
 Command saturated_command(const vehicle::Params& p, const vehicle::State& x, double force_raw, double torque_raw,
-                          const Saturation& s, double torque_extra) {
+                          const Saturation& s, double h, double torque_extra) {
   Command c;
-  c.feedback_force = sat(force_raw, s.force);
+  // The force that brings u to max_speed by the end of the period.
+  const double top = p.m_u() * (p.max_speed - x.u) / h;
+  c.feedback_force = sat(std::min(force_raw, top), s.force);
   c.feedback_torque = sat(torque_raw, s.torque);
-  c.saturated = std::abs(force_raw) >= s.force || std::abs(torque_raw) >= s.torque;
+  c.saturated = std::abs(force_raw) >= s.force || force_raw > top || std::abs(torque_raw) >= s.torque;
   c.input.F = vehicle::d_u(p, x.u, x.v) + c.feedback_force;
   c.input.G = vehicle::d_r(p, x.u, x.v, x.r) + torque_extra + c.feedback_torque;
   return c;
@@ -32,9 +56,7 @@ Command saturated_command(const vehicle::Params& p, const vehicle::State& x, dou
 PathErrors path_errors(const vehicle::Params& p, const guidance::Path& path, const vehicle::State& x, double s,
                        double target_speed, double force, double* beta_dot) {
   const guidance::FrenetPoint f = path.frame_at(guidance::Vec2(x.x, x.y), s);
-  // The paper's beta = arctan(v / u) assumes forward motion; astern or at
-  // rest it is taken as 0 so the heading error stays meaningful.
-  const double beta = x.u > 0.05 ? std::atan(x.v / x.u) : 0.0;
+  const double beta = side_slip(x.u, x.v);
   const double bd = model_beta_dot(p, x, force);
   if (beta_dot) *beta_dot = bd;
   PathErrors e;
@@ -70,18 +92,23 @@ Command PathFollower::update(const vehicle::State& x, const PathErrors& error, d
   const double target_speed = target_at_end() ? 0.0 : u_d_;
   double beta_dot = 0;
   errors_ = path_errors(p, *path_, x, s_, target_speed, last_force_, &beta_dot);
-  // beta'' estimated from the model-based beta' of consecutive samples.
+  // beta'' estimated from the model-based beta' of consecutive samples. A
+  // beta' is only the model's once the force held before it is known: the
+  // first one of a new law took 0 N for it, and its difference to the next
+  // was a torque spike of its own.
   const double beta_ddot = has_last_beta_dot_ ? (beta_dot - last_beta_dot_) / h_ : 0.0;
   last_beta_dot_ = beta_dot;
-  has_last_beta_dot_ = true;
+  has_last_beta_dot_ = force_known_;
+  force_known_ = true;
 
   const double s1 = errors_.s1 + error.s1, y1 = errors_.y1 + error.y1, psi = errors_.psi + error.psi;
   const double du = errors_.du + error.du, dr = errors_.dr + error.dr;
-  const double fs_raw = k_.k1 * sat(s1, k_.s1_limit) + k_.k2 * du + surge_extra;
+  double fs_raw = k_.k1 * sat(s1, k_.s1_limit) + k_.k2 * du + surge_extra;
+  if (forward_only_) fs_raw = std::max(fs_raw, -p.m_u() * x.u / h_);  // at rest by the end of the period, not astern
   const double gs_raw = k_.k3 * sat(y1, k_.y1_limit) + k_.k4 * psi + k_.k5 * dr;
   // Target speed is constant, so psi_F'' = c_c'(s) s'^2.
   const double psi_f_ddot = path_->curvature_rate(s_) * target_speed * target_speed;
-  const Command c = saturated_command(p, x, fs_raw, gs_raw, sat_, -p.m_r() * (beta_ddot - psi_f_ddot));
+  const Command c = saturated_command(p, x, fs_raw, gs_raw, sat_, h_, -p.m_r() * (beta_ddot - psi_f_ddot));
   last_force_ = c.input.F;
 
   // The target waits for a vehicle that falls behind by more than s1_limit

@@ -28,9 +28,26 @@ struct Command {
 
 // The structure every law shares: the model-based feedforward cancelling
 // d_u and d_r (plus `torque_extra`), and the feedback terms saturated at the
-// shares F_s, G_s reserved for stabilization.
+// shares F_s, G_s reserved for stabilization. The surge feedback is also
+// kept from taking the vehicle past its top speed p.max_speed within the
+// period h it is held for: with the drag cancelled, a feedback term held at
+// +F_s (a law far outside the region it is designed for) would otherwise
+// accelerate the vehicle for ever (16.7 m/s, F = 8133 N, in a mission
+// whose follower kept formation on a leader making a U-turn).
 Command saturated_command(const vehicle::Params& p, const vehicle::State& x, double force_raw, double torque_raw,
-                          const Saturation& s, double torque_extra = 0);
+                          const Saturation& s, double h, double torque_extra = 0);
+
+// The side-slip the laws use. The paper's beta = arctan(v / u) assumes
+// forward motion; astern or nearly at rest it is taken as 0, so that the
+// heading error stays meaningful. Switched off at one speed, beta and the
+// model's beta' jumped there, and the beta'' estimate (their difference
+// over h) with them: a torque spike of 7715 N m as a follower slowed
+// through 0.05 m/s with sway. Faded smoothly (C1) instead, from the paper's
+// value above kSlipFadeTo to 0 at kSlipFadeFrom.
+inline constexpr double kSlipFadeFrom = 0.05, kSlipFadeTo = 1.0;  // m/s
+double side_slip(double u, double v);
+// Its rate along a motion with accelerations u', v'.
+double side_slip_rate(double u, double v, double u_dot, double v_dot);
 
 class PathFollower {
  public:
@@ -49,6 +66,12 @@ class PathFollower {
   const guidance::Path* path() const { return path_; }
   double nominal_speed() const { return u_d_; }
   void set_nominal_speed(double u_d) { u_d_ = u_d; }
+  // A path that must be flown forwards (a detour): the surge feedback never
+  // takes the vehicle astern within a period; ahead of its target it stops
+  // and lets the target come up. Astern, a follower behind a leader that
+  // braked backed along its detour at 0.5 m/s, where the heading loop (the
+  // side-slip taken as 0) no longer steers the motion.
+  void set_forward_only(bool on) { forward_only_ = on; }
 
  private:
   const vehicle::Params* params_;
@@ -60,6 +83,8 @@ class PathFollower {
   double s_ = 0;
   PathErrors errors_;
   double last_force_ = 0;        // the force held over the last period (for u')
+  bool force_known_ = false;     // last_force_ is one this law applied
+  bool forward_only_ = false;
   double last_beta_dot_ = 0;
   bool has_last_beta_dot_ = false;
 };

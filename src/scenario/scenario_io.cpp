@@ -787,7 +787,8 @@ std::vector<std::string> differences(const Scenario& a, const Scenario& b) {
       const bool same_params = p.name == q.name && p.stand_in == q.stand_in && p.m == q.m && p.Iz == q.Iz &&
                                p.X_udot == q.X_udot && p.Y_vdot == q.Y_vdot && p.N_rdot == q.N_rdot &&
                                p.X_uu == q.X_uu && p.X_vv == q.X_vv && p.Y_uv == q.Y_uv && p.Y_r == q.Y_r &&
-                               p.Y_vv == q.Y_vv && p.N_uv == q.N_uv && p.N_vv == q.N_vv && p.N_ur == q.N_ur;
+                               p.Y_vv == q.Y_vv && p.N_uv == q.N_uv && p.N_vv == q.N_vv && p.N_ur == q.N_ur &&
+                               p.max_speed == q.max_speed;
       if (!same_params) d.push_back(k + ".vehicle (parameters)");
       const auto& s = x.start;
       const auto& t = y.start;

@@ -18,6 +18,7 @@
 #include "des/checks.h"
 #include "des/input_error.h"
 #include "des/synthesis.h"
+#include "mission/message_shadow.h"
 #include "mission/supervisor.h"
 #include "vehicle/integrator.h"
 
@@ -68,10 +69,19 @@ des::SynthesisResult synthesize_checked(const des::Automaton& plant, const des::
   return r;
 }
 
+// A leader's link to one of its followers: what it last commanded and
+// which messages the follower will accept (mission/message_shadow.h).
+struct Downstream {
+  int follower;
+  mission::MessageShadow shadow;
+  double busy_until = -1;  // a message is on its way until then: wait for it to land
+};
+
 struct Auv {
   int index = 0;
   int leader = -1;
   std::vector<int> followers;
+  std::vector<Downstream> downstream;  // one per follower
   std::unique_ptr<mission::Supervisor> sup;
   vehicle::State x;
   vehicle::Input u;
@@ -86,6 +96,7 @@ struct Auv {
   int obstacle = -1;                       // the obstacle being bypassed
   std::vector<std::uint8_t> passed;        // obstacles already bypassed
   bool right_side = false;                 // a follower's commanded formation side
+  bool formation_right = false;            // a follower: side of the last formation made (MFL / MFR received)
   int lane = 0;                            // lane of the lawn-mower (leader), or the border count (follower)
   bool in_contact = true;
   double wait_since = -1;
@@ -105,7 +116,9 @@ class Executive {
  private:
   void setup();
   bool fire(Auv& a, const std::string& event, double t, const std::string& note);
-  void send(const Auv& from, const std::string& event, double t);
+  void send(Auv& from, Downstream& to, mission::MessageShadow::Event event, double t);
+  void send_all(Auv& from, const std::string& event, double t);
+  void drive_followers(Auv& a, double t);
   void world_events(Auv& a, double t);
   void decide(Auv& a, double t);
   control::Command command(Auv& a);
@@ -119,6 +132,7 @@ class Executive {
   DetourPlan plan_detour_for(Auv& a, const guidance::Path& lane, double s_from, int o, double max_offset, double t);
   bool plan_leader_detour(Auv& a, double t, std::string& side_event);
   bool followers_ready(bool right) const;
+  vehicle::State group_reference() const;
   vehicle::State ideal_pose(int v, bool right) const;
   control::Slot slot_for(bool right) const {
     return {s_.slot_distance, right ? s_.slot_bearing : -s_.slot_bearing};
@@ -132,6 +146,7 @@ class Executive {
   MissionResult r_;
   std::unique_ptr<des::SynthesisResult> leader_syn_, follower_syn_;
   bool finished_ = false;
+  vehicle::State reference_;  // group_reference() of the current period
 };
 
 bool Executive::outage(int v, double t) const {
@@ -162,7 +177,10 @@ void Executive::setup() {
     if (i > 0 && (v.leader < 0 || v.leader >= static_cast<int>(n))) {
       throw InputError("", 0, fmt::format("fleet[{}]: a follower needs a leader", i));
     }
-    if (v.leader >= 0) auv_[v.leader].followers.push_back(a.index);
+    if (v.leader >= 0) {
+      auv_[v.leader].followers.push_back(a.index);
+      auv_[v.leader].downstream.push_back({a.index, mission::MessageShadow(s_.follower_spec)});
+    }
     a.sup = std::make_unique<mission::Supervisor>(i == 0 ? *leader_syn_ : *follower_syn_, v.name);
     a.x = v.start;
     a.integrator = std::make_unique<vehicle::Integrator>(v.params, s_.current, s_.substep);
@@ -204,17 +222,56 @@ bool Executive::fire(Auv& a, const std::string& event, double t, const std::stri
   return true;
 }
 
-void Executive::send(const Auv& from, const std::string& event, double t) {
-  static const char* shared[] = {"MFL", "MFR", "ML", "MR"};
-  int code = -1;
-  for (int i = 0; i < 4; ++i) {
-    if (event == shared[i]) code = i;
+void Executive::send(Auv& from, Downstream& to, mission::MessageShadow::Event event, double t) {
+  const Auv& b = auv_[to.follower];
+  if (outage(from.index, t) || outage(b.index, t)) return;  // the modem of one side is down: the message is lost
+  if (link_.send(t, from.index, b.index, event, std::hypot(b.x.x - from.x.x, b.x.y - from.x.y))) {
+    to.shadow.apply(event);
+    to.busy_until = t + s_.link.delay + s_.gains.h;  // landed, and taken in the receiver's period
   }
-  if (code < 0) return;
-  for (int f : from.followers) {
-    const Auv& b = auv_[f];
-    if (outage(from.index, t) || outage(f, t)) continue;  // the modem of one side is down: the message is lost
-    link_.send(t, from.index, f, code, std::hypot(b.x.x - from.x.x, b.x.y - from.x.y));
+}
+
+void Executive::send_all(Auv& from, const std::string& event, double t) {
+  for (int i = 0; i < 4; ++i) {
+    if (event != mission::MessageShadow::kNames[i]) continue;
+    for (Downstream& d : from.downstream) send(from, d, mission::MessageShadow::Event(i), t);
+  }
+}
+
+// A follower that leads (AUV1 of the chain) passes formation commands on by
+// its own situation: its followers keep a formation on it only while it
+// keeps that formation itself, and otherwise gather for the side it gathers
+// for (towards their ideal poses, which move neither with its detour nor
+// with its braking). Relayed as they came, the group leader's messages had
+// AUV2 keep formation on an AUV1 that was on its own detour and then
+// braking to gather: AUV2's distance error grew to 9 m and it closed to
+// 1.6 m. The messages are the follower's shared events: each one is sent
+// only where the follower's specification accepts it (MessageShadow).
+void Executive::drive_followers(Auv& a, double t) {
+  using Ev = mission::MessageShadow::Event;
+  const Mode m = a.mode();
+  if (m == Mode::S || a.done) return;
+  const bool keeping = m == Mode::KLF || m == Mode::KRF;
+  const bool right = keeping ? m == Mode::KRF : a.right_side;
+  for (Downstream& d : a.downstream) {
+    const Auv& b = auv_[d.follower];
+    if (b.done || t < d.busy_until) continue;
+    const Mode fm = b.mode();
+    Ev target = right ? Ev::MR : Ev::ML;  // gather for that side
+    bool again = false;
+    if (keeping) {
+      if ((fm == Mode::KLF || fm == Mode::KRF) && (fm == Mode::KRF) == right) continue;
+      // Gathered for the side its leader keeps: make the formation. Again if
+      // need be: a follower whose own detour ended after the formation was
+      // made is in G although MFL/MFR was its last message.
+      if (fm == Mode::G && b.right_side == right && b.gatherer->ready()) {
+        target = right ? Ev::MFR : Ev::MFL;
+        again = true;
+      }
+    }
+    std::array<Ev, 2> seq;
+    const int n = d.shadow.plan(target, again, seq);
+    for (int i = 0; i < n; ++i) send(a, d, seq[i], t);
   }
 }
 
@@ -305,12 +362,29 @@ bool Executive::plan_own_detour(Auv& a, int o, double t) {
   return plan == DetourPlan::Left || plan == DetourPlan::Right;
 }
 
-// Every follower still in the mission is gathered for the formation on
-// `right`'s side (in G and inside the keeping law's admissible set), or
-// already keeping that formation. Read from the vehicles' states: a stand-in
-// for the status messages a real group would exchange.
+// The pose the group's formation hangs from: the group leader's. While it
+// is on its detour the group re-forms on the lane, so it is the leader's
+// point on the lane, with the lane's heading: hung from the detouring leader
+// itself, the slots swung with each of its turns and a gathering follower
+// chased them across the lane and into the leader's way.
+vehicle::State Executive::group_reference() const {
+  const Auv& l = auv_[0];
+  if (l.mode() != Mode::OA || !l.detour) return l.x;
+  const double mid = 0.5 * (l.detour->s_from + l.detour->s_rejoin);
+  const double s = plan_.path.project(Vec2(l.x.x, l.x.y), mid, mid - l.detour->s_from + 5.0).s;
+  vehicle::State x;
+  const Vec2 p = plan_.path.position(s);
+  x.x = p.x();
+  x.y = p.y();
+  x.psi = plan_.path.heading(s);
+  x.u = std::hypot(l.x.u, l.x.v);
+  return x;
+}
+
+// Where vehicle v should be once the group has formed on `right`'s side:
+// down the chain of slots from the group's reference pose (of this period).
 vehicle::State Executive::ideal_pose(int v, bool right) const {
-  if (auv_[v].leader < 0) return auv_[v].x;
+  if (auv_[v].leader < 0) return reference_;
   const vehicle::State up = ideal_pose(auv_[v].leader, right);
   const Vec2 p = control::slot_point(up, slot_for(right));
   vehicle::State x = up;  // same course and speed as the group leader
@@ -319,6 +393,10 @@ vehicle::State Executive::ideal_pose(int v, bool right) const {
   return x;
 }
 
+// Every follower still in the mission is gathered for the formation on
+// `right`'s side (in G and inside the keeping law's admissible set), or
+// already keeping that formation. Read from the vehicles' states: a stand-in
+// for the status messages a real group would exchange.
 bool Executive::followers_ready(bool right) const {
   for (std::size_t i = 1; i < auv_.size(); ++i) {
     const Auv& f = auv_[i];
@@ -377,12 +455,20 @@ void Executive::world_events(Auv& a, double t) {
   const Auv& l = auv_[a.leader];
   const bool contact = !outage(a.index, t) && !outage(l.index, t) &&
                        link_.in_contact(std::hypot(l.x.x - a.x.x, l.x.y - a.x.y));
+  // The leader's shadow of this follower's specification follows its LL and
+  // LF (a stand-in for the link monitor on the leader's side).
+  Downstream* up = nullptr;
+  for (Downstream& d : auv_[a.leader].downstream) up = d.follower == a.index ? &d : up;
   if (a.in_contact && !contact) {
     a.in_contact = false;
-    if (a.sup->possible_in_plant(*a.sup->events().find("LL"))) fire(a, "LL", t, "acoustic contact with the leader lost");
+    if (a.sup->possible_in_plant(*a.sup->events().find("LL")) && fire(a, "LL", t, "acoustic contact with the leader lost")) {
+      up->shadow.apply(mission::MessageShadow::LL);
+    }
   } else if (!a.in_contact && contact) {
     a.in_contact = true;
-    if (a.sup->possible_in_plant(*a.sup->events().find("LF"))) fire(a, "LF", t, "acoustic contact regained");
+    if (a.sup->possible_in_plant(*a.sup->events().find("LF")) && fire(a, "LF", t, "acoustic contact regained")) {
+      up->shadow.apply(mission::MessageShadow::LF);
+    }
   }
   const Mode fm = a.mode();
   if (fm == Mode::G || fm == Mode::KLF || fm == Mode::KRF || fm == Mode::W) {
@@ -392,6 +478,7 @@ void Executive::world_events(Auv& a, double t) {
         a.avoider = std::make_unique<control::FormationAvoider>(a.integrator->params(), s_.gains, &a.detour->path, 0.0,
                                                                 s_.slot_distance);
         a.detour_law = std::make_unique<control::PathFollower>(a.integrator->params(), s_.gains, &a.detour->path, 0.0);
+        a.detour_law->set_forward_only(true);
         fire(a, "OD", t, fmt::format("obstacle {} ahead; own detour {:.0f} m, clearance {:.1f} m", *o, a.detour->path.length(), a.detour->min_clearance));
         return;
       }
@@ -406,14 +493,22 @@ void Executive::world_events(Auv& a, double t) {
       return;
     }
   }
-  // Own border: past the end of the group leader's current lane.
+  // Own border: past the end of the group leader's current lane, or already
+  // turned back along it (a follower inside the turn, told to gather for the
+  // next lane, may turn before it reaches that line: its count then lagged
+  // and fired BR on a later lane at the wrong place).
   if ((fm == Mode::KLF || fm == Mode::KRF || fm == Mode::G) && a.lane < auv_[0].lane &&
       a.lane < static_cast<int>(plan_.lanes.size())) {
     const guidance::Lane& ln = plan_.lanes[a.lane];
     const Vec2 dir = (ln.end - ln.start).normalized();
-    if ((Vec2(a.x.x, a.x.y) - ln.end).dot(dir) >= 0) {
+    const bool turned_back = Vec2(std::cos(a.x.psi), std::sin(a.x.psi)).dot(dir) < 0;
+    if ((Vec2(a.x.x, a.x.y) - ln.end).dot(dir) >= 0 || turned_back) {
       ++a.lane;
-      a.right_side = !a.right_side;  // at a U-turn the leader alternates the formation
+      // At a U-turn the leader alternates the formation: the next lane's is
+      // the other side of the one made on this lane. Not a flip of the
+      // target side: the follower's own leader may have told it already to
+      // gather for the next lane's side (drive_followers).
+      a.right_side = !a.formation_right;
       fire(a, "BR", t, "past the end of the lane");
     }
   }
@@ -433,6 +528,7 @@ void Executive::decide(Auv& a, double t) {
       if (enabled(side.c_str()) && fire(a, side, t, fmt::format("bypass on the {} (obstacle centre on the other side)",
                                                                 side == "LOA" ? "left" : "right"))) {
         a.detour_law = std::make_unique<control::PathFollower>(a.integrator->params(), s_.gains, &a.detour->path, 0.0);
+        a.detour_law->set_forward_only(true);
       }
       return;
     }
@@ -441,7 +537,7 @@ void Executive::decide(Auv& a, double t) {
       for (const char* e : {"MFL", "MFR", "ML", "MR"}) {
         if (enabled(e)) {
           fire(a, e, t, "after the detour, as the specification allows");
-          send(a, e, t);
+          send_all(a, e, t);
           a.after_fsd = false;
           return;
         }
@@ -455,7 +551,7 @@ void Executive::decide(Auv& a, double t) {
       for (const char* e : {"MFL", "MFR"}) {
         if (enabled(e) && followers_ready(std::string(e) == "MFR")) {
           fire(a, e, t, "followers gathered");
-          send(a, e, t);
+          send_all(a, e, t);
           return;
         }
       }
@@ -469,7 +565,7 @@ void Executive::decide(Auv& a, double t) {
     const Mode before = a.mode();
     if (fire(a, e, t, fmt::format("message from {}", r_.names[msg->from]))) {
       a.right_side = (e == "MFR" || e == "MR");
-      send(a, e, t);  // relay down the chain
+      if (e == "MFL" || e == "MFR") a.formation_right = e == "MFR";
       if (a.mode() == Mode::KLF || a.mode() == Mode::KRF) {
         if (before != a.mode()) a.keeper->reset();
         a.keeper->set_slot(slot_for(a.mode() == Mode::KRF));
@@ -482,6 +578,7 @@ void Executive::decide(Auv& a, double t) {
   } else {
     a.wait_since = -1;
   }
+  drive_followers(a, t);
 }
 
 control::Command Executive::command(Auv& a) {
@@ -499,13 +596,15 @@ control::Command Executive::command(Auv& a) {
   if (a.index == 0) {
     if (m == Mode::OA && a.detour_law) return a.detour_law->update(a.x, w);
     // Waiting stops; gathering goes on along the path, slower, so the
-    // followers can catch up with their new slots.
-    // Past the end of the lane while still gathering (BR only ends a
-    // formation mode): creep so the group gathers before the turn.
-    const bool past_end = a.lane < static_cast<int>(plan_.lanes.size()) &&
-                          a.survey->target_s() >= plan_.lanes[a.lane].s_end - 5.0;
+    // followers can catch up with their new slots. Near the end of the lane
+    // while still gathering it creeps, and at the end it stops: BR (and with
+    // it the lane count) exists only in a formation mode, so a leader that
+    // ran on in G would survey the next lane unseen by its supervisor and
+    // fire BR for the old one after MFL/MFR.
+    const bool on_a_lane = a.lane < static_cast<int>(plan_.lanes.size());
+    const double to_end = on_a_lane ? plan_.lanes[a.lane].s_end - a.survey->target_s() : 1e300;
     const double speed = m == Mode::W ? 0.0
-                         : m == Mode::G ? (past_end ? 0.3 : 0.7) * s_.gains.nominal_speed
+                         : m == Mode::G ? (to_end <= 0 ? 0.0 : to_end <= 5.0 ? 0.3 : 0.7) * s_.gains.nominal_speed
                                         : s_.gains.nominal_speed;
     a.survey->set_nominal_speed(speed);
     return a.survey->update(a.x, w);
@@ -533,8 +632,11 @@ control::Command Executive::command(Auv& a) {
   a.gatherer->set_slot(slot_for(a.right_side));
   Vec2 others[8];
   int n_others = 0;
+  // Its own leader among them: the slot is taken from the ideal pose, not
+  // from where that leader is (it may be on its own detour). At the slot the
+  // leader is s* = 11.66 m away, beyond keep_clear.
   for (const Auv& b : auv_) {
-    if (b.index == a.index || b.index == a.leader || n_others == 8) continue;
+    if (b.index == a.index || n_others == 8) continue;
     others[n_others++] = Vec2(b.x.x, b.x.y);
   }
   // Obstacles too: their nearest boundary point is kept clear the same way,
@@ -544,7 +646,9 @@ control::Command Executive::command(Auv& a) {
     const Vec2 q = nearest_boundary_point(o, Vec2(a.x.x, a.x.y));
     if ((q - Vec2(a.x.x, a.x.y)).norm() < 15.0) others[n_others++] = q;
   }
-  return a.gatherer->update(ideal_pose(a.leader, a.right_side), a.x, std::max(leader_speed, 0.5), others, n_others);
+  // The slot moves with the group leader, whatever its own leader does.
+  const vehicle::State ideal = ideal_pose(a.leader, a.right_side);
+  return a.gatherer->update(ideal, a.x, std::hypot(ideal.u, ideal.v), others, n_others);
 }
 
 MissionResult Executive::run() {
@@ -565,6 +669,7 @@ MissionResult Executive::run() {
     if (finished_) break;
     for (auto& a : auv_) decide(a, t);
     if (finished_) break;
+    reference_ = group_reference();
     for (std::size_t i = 0; i < n; ++i) {
       cmd[i] = command(auv_[i]);
       auv_[i].u = cmd[i].input;

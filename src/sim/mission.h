@@ -7,7 +7,9 @@
 //      and their shared events (MFL, MFR, ML, MR) fired on the receiver;
 //   2. decision layer: each AUV picks among the controllable events phi(x)
 //      enables (bypass side, formation commands, timeout) and fires them;
-//      a leader's shared events go out over the link (AUV1 relays to AUV2);
+//      a leader's shared events go out over the link; a follower that
+//      leads (AUV1) commands its own followers by its own situation, with
+//      only messages their specification accepts (docs/mission.md);
 //   3. mode -> controller -> command, held over the period;
 //   4. integrate mu sub-steps, followers sample distance and bearing;
 //   5. record.

@@ -98,7 +98,7 @@ struct Fields {
 
 const std::vector<std::string> kParamKeys = {"name", "stand_in", "m",    "Iz",   "X_udot", "Y_vdot", "N_rdot",
                                              "X_uu", "X_vv",     "Y_uv", "Y_r",  "Y_vv",   "N_uv",   "N_vv",
-                                             "N_ur"};
+                                             "N_ur", "max_speed"};
 
 }  // namespace
 
@@ -117,6 +117,7 @@ std::optional<ParamProblem> check_physical(const Params& p) {
     return ParamProblem{"Y_vv",
                         fmt::format("cross-flow drag Y_vv (Y_v|v|) = {} must be <= 0 (drag opposes the motion)", p.Y_vv)};
   }
+  if (!(p.max_speed > 0)) return ParamProblem{"max_speed", fmt::format("max_speed = {} m/s must be > 0", p.max_speed)};
   return std::nullopt;
 }
 
@@ -147,7 +148,7 @@ Params parse_params(std::string_view text, const std::string& file) {
                                    {"Y_vdot", &Params::Y_vdot}, {"N_rdot", &Params::N_rdot}, {"X_uu", &Params::X_uu},
                                    {"X_vv", &Params::X_vv},     {"Y_uv", &Params::Y_uv},   {"Y_r", &Params::Y_r},
                                    {"Y_vv", &Params::Y_vv},     {"N_uv", &Params::N_uv},   {"N_vv", &Params::N_vv},
-                                   {"N_ur", &Params::N_ur}};
+                                   {"N_ur", &Params::N_ur},     {"max_speed", &Params::max_speed}};
   for (const Slot& s : slots) p.*s.field = f.num(s.key);
   if (auto bad = check_physical(p)) throw InputError(file, f.line(bad->key), bad->problem);
   return p;

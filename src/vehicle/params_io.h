@@ -5,7 +5,8 @@
 //
 // Vehicle file: a mapping with exactly these keys, each once:
 //   name (optional, default: the file's stem), stand_in (true|false),
-//   m, Iz, X_udot, Y_vdot, N_rdot, X_uu, X_vv, Y_uv, Y_r, Y_vv, N_uv, N_vv, N_ur
+//   m, Iz, X_udot, Y_vdot, N_rdot, X_uu, X_vv, Y_uv, Y_r, Y_vv, N_uv, N_vv, N_ur,
+//   max_speed (m/s, the top surge speed; required, no default)
 // (Y_vv and N_vv are the paper's Y_v|v| and N_v|v|). Numbers must be finite.
 //
 // Current description (a file of its own, or a node inside a scenario):
@@ -32,7 +33,8 @@ Params parse_params(std::string_view text, const std::string& file);  // file: f
 
 // A physically impossible parameter set: the key to blame and why. Checked:
 // m, Iz > 0; m_u, m_v, m_r > 0 (blaming the added-mass term); X_uu <= 0 and
-// Y_vv <= 0 (drag that pushed the vehicle along would create energy).
+// Y_vv <= 0 (drag that pushed the vehicle along would create energy);
+// max_speed > 0.
 // Stability signs (Y_uv, N_ur) are not refused: an unstable vehicle is a
 // legitimate thing to simulate.
 struct ParamProblem {

@@ -24,6 +24,10 @@ struct Params {
   double X_uu = 0, X_vv = 0;                          // surge damping
   double Y_uv = 0, Y_r = 0, Y_vv = 0;                 // sway (Y_vv is Y_v|v|)
   double N_uv = 0, N_vv = 0, N_ur = 0;                // yaw  (N_vv is N_v|v|)
+  // Top surge speed, m/s: the controllers' feedforward cancels the drag
+  // that would otherwise bound it, so no law may ask for more (see
+  // control::saturated_command).
+  double max_speed = 0;
 
   double m_u() const { return m - X_udot; }
   double m_v() const { return m - Y_vdot; }

@@ -8,6 +8,7 @@
 #include "control/avoidance.h"
 #include "guidance/detour.h"
 #include "control/gains.h"
+#include "control/gathering.h"
 #include "control/saturation.h"
 #include "guidance/path.h"
 #include "sim/follow.h"
@@ -466,6 +467,225 @@ TEST(Gathering, NeverHandsOverAtTheMirrorOfTheSlot) {
     std::printf("start %.0f m ahead on the wrong side: handover at %.1f s, min distance %.1f m\n", ahead,
                 fr.handover_time, fr.min_distance);
   }
+}
+
+}  // namespace
+}  // namespace shoal
+
+namespace shoal {
+namespace {
+
+// A leader moving straight along +x at a constant speed (a kinematic point:
+// the gatherer only reads its pose and speed).
+struct StraightLeader {
+  vehicle::State x;
+  void advance(double h) { x.x += x.u * h; }
+};
+
+TEST(Gathering, FromTheWrongSideBehindASlowLeaderItCrossesAndHandsOver) {
+  // The small-area mission's AUV2: its leader's ideal pose creeping at
+  // 0.45 m/s, itself 7 m on the wrong side. The wrong-side rule switched the
+  // aim and the speed target at the same distance, 2 s* behind: it sped up,
+  // got ahead of that distance, dropped back, period after period (surge
+  // force +-F_s), and never crossed (over 1000 s in the mission).
+  Fixture f;
+  StraightLeader leader;
+  leader.x.x = 100;
+  leader.x.u = 0.45;
+  vehicle::State x;
+  x.x = 80;
+  x.y = -7;
+  x.u = 0.45;
+  control::Gatherer gatherer(f.params, f.gains, control::Slot::left());
+  double ready_at = -1, behind_at_crossing = -1, last_force = 0;
+  int reversals = 0;
+  for (int k = 0; k < 2500 && ready_at < 0; ++k) {
+    const control::Command c = gatherer.update(leader.x, x, leader.x.u);
+    if (c.feedback_force * last_force < 0 && std::abs(c.feedback_force - last_force) > f.gains.saturation.force) {
+      ++reversals;
+    }
+    last_force = c.feedback_force;
+    if (gatherer.ready()) ready_at = k * f.gains.h;
+    const double y_before = x.y;
+    x = f.integrator.advance(x, c.input, f.gains.h);
+    leader.advance(f.gains.h);
+    if (y_before < 0 && x.y >= 0 && behind_at_crossing < 0) behind_at_crossing = leader.x.x - x.x;
+  }
+  EXPECT_GT(ready_at, 0);
+  EXPECT_GT(behind_at_crossing, 2 * 11.66 - 1.0);  // crossed well behind the leader
+  EXPECT_LT(reversals, 5);
+  std::printf("wrong side behind a leader at 0.45 m/s: crossed %.1f m behind it, handover at %.1f s, %d surge reversals\n",
+              behind_at_crossing, ready_at, reversals);
+}
+
+TEST(Gathering, ComesToRestAtASlotAtRest) {
+  // The group leader waits at the end of its lane in G (it may not leave the
+  // lane there): its followers must reach their slots and stay. They kept
+  // 0.2 m/s at least, and a slot at rest cannot be let past: they ran on
+  // past it, or orbited it, and never handed over.
+  Fixture f;
+  vehicle::State leader;
+  leader.x = 100;
+  for (const guidance::Vec2& start : {guidance::Vec2(-40, 5), guidance::Vec2(-40, -15), guidance::Vec2(-8, 20),
+                                     guidance::Vec2(-8, -15), guidance::Vec2(15, 20), guidance::Vec2(15, -15)}) {
+    vehicle::State x;
+    x.x = leader.x + start.x();
+    x.y = start.y();
+    x.u = 1.0;
+    control::Gatherer gatherer(f.params, f.gains, control::Slot::left());
+    double ready_at = -1, min_distance = INFINITY;
+    for (int k = 0; k < 2500; ++k) {
+      const control::Command c = gatherer.update(leader, x, 0.0);
+      if (gatherer.ready() && ready_at < 0) ready_at = k * f.gains.h;
+      x = f.integrator.advance(x, c.input, f.gains.h);
+      min_distance = std::min(min_distance, std::hypot(x.x - leader.x, x.y - leader.y));
+    }
+    EXPECT_GT(ready_at, 0) << start.transpose();
+    EXPECT_TRUE(gatherer.ready()) << start.transpose();  // still there at the end, at rest
+    EXPECT_LT(std::abs(x.u), 0.05) << start.transpose();
+    EXPECT_GT(min_distance, 5.0) << start.transpose();
+    std::printf("slot at rest, start (%+.0f, %+.0f): handover at %.1f s, min distance to the leader %.1f m\n",
+                start.x(), start.y(), ready_at, min_distance);
+  }
+}
+
+TEST(PathFollowing, SlowingThroughRestWithSwayMakesNoTorqueSpike) {
+  // The side-slip was switched to 0 at u = 0.05 m/s: beta and the model's
+  // beta' jumped there, and the beta'' estimate (their difference over h)
+  // with them. A follower slowing through that speed with sway got
+  // G = 7715 N m in one period. Faded smoothly, the feedforward stays
+  // within the range it has at cruise (243 N m at most in the default
+  // mission).
+  Fixture f;
+  const auto path = straight(20);
+  double worst_step = 0, worst_feedforward = 0;
+  for (double v0 : {-0.2, 0.2}) {
+    for (double u0 : {1.0, 1.5}) {
+      for (double r0 : {-0.2, 0.0, 0.2}) {
+        vehicle::State x;
+        x.x = 12;
+        x.y = 1;
+        x.psi = 0.3;
+        x.u = u0;
+        x.v = v0;
+        x.r = r0;
+        control::PathFollower law(f.params, f.gains, &path, path.length());  // target at the end: stop
+        double last_torque = NAN;
+        for (int k = 0; k < 600; ++k) {
+          const control::Command c = law.update(x, {});
+          const double feedforward = c.input.G - vehicle::d_r(f.params, x.u, x.v, x.r) - c.feedback_torque;
+          worst_feedforward = std::max(worst_feedforward, std::abs(feedforward));
+          if (!std::isnan(last_torque)) worst_step = std::max(worst_step, std::abs(c.input.G - last_torque));
+          last_torque = c.input.G;
+          x = f.integrator.advance(x, c.input, f.gains.h);
+        }
+        EXPECT_LT(std::abs(x.u), 0.1);  // it did slow to rest
+      }
+    }
+  }
+  EXPECT_LT(worst_feedforward, 2 * f.gains.saturation.torque);
+  EXPECT_LT(worst_step, 2 * f.gains.saturation.torque);
+  std::printf("slowing to rest with sway: side-slip feedforward at most %.0f N m, torque step at most %.0f N m\n",
+              worst_feedforward, worst_step);
+  // Continuous where the fade starts and where it ends.
+  for (double u : {control::kSlipFadeFrom, control::kSlipFadeTo}) {
+    EXPECT_NEAR(control::side_slip(u - 1e-7, 0.2), control::side_slip(u + 1e-7, 0.2), 1e-5);
+  }
+  EXPECT_DOUBLE_EQ(control::side_slip(1.5, 0.2), std::atan(0.2 / 1.5));  // the paper's beta at cruise
+  EXPECT_EQ(control::side_slip(-0.3, 0.2), 0.0);                          // astern: none
+}
+
+TEST(FormationKeeping, SpeedStaysBelowTheVehiclesTopSpeed) {
+  // The feedforward cancels the drag, so a surge feedback held at +F_s (a
+  // keeping law far outside its region: a follower kept formation on a
+  // leader making a U-turn) accelerated without end: 16.7 m/s, F = 8133 N.
+  Fixture f;
+  ASSERT_GT(f.params.max_speed, 1.5);
+  control::FormationKeeper keeper(f.params, f.gains, control::Slot::left());
+  StraightLeader leader;
+  leader.x.u = 5.0;  // runs away faster than the follower can go
+  vehicle::State x;
+  x.x = -20;
+  x.y = 10;
+  x.u = 1.5;
+  double max_u = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const control::Command c = keeper.update(x);
+    for (int nu = 0; nu < f.gains.formation.mu; ++nu) {
+      const double dt = f.gains.h / f.gains.formation.mu;
+      x = f.integrator.advance(x, c.input, dt);
+      leader.advance(dt);
+      const control::RelativePose rp = control::relative_pose(leader.x, x);
+      keeper.observe(rp.s, rp.theta);
+    }
+    max_u = std::max(max_u, x.u);
+  }
+  EXPECT_LT(max_u, f.params.max_speed + 0.05);
+  EXPECT_GT(max_u, f.params.max_speed - 0.05);  // it did try
+  // The same bound in the shared command: at the top speed no push is left.
+  vehicle::State top;
+  top.u = f.params.max_speed;
+  EXPECT_LE(control::saturated_command(f.params, top, 1e4, 0, f.gains.saturation, f.gains.h).feedback_force, 0.0);
+  std::printf("keeping on a leader at 5 m/s: max speed %.3f m/s (top speed %.1f)\n", max_u, f.params.max_speed);
+}
+
+// A follower on its own detour (around `rock` on the lane y = 10, passed on
+// the left) whose leader runs along y = leader_y at the speed profile
+// `speed(t)`; returns how far ahead of the leader it got, its speed range.
+struct DetourRun {
+  double max_ahead = -INFINITY, min_u = INFINITY, max_u = 0;
+  bool done = false;
+};
+template <class Speed>
+DetourRun detour_beside(const Fixture& f, double leader_x, double leader_y, Speed speed) {
+  const auto lane = guidance::Path::through({guidance::Vec2(0, 10), guidance::Vec2(1000, 10), guidance::Vec2(2000, 10)});
+  guidance::DetourSpec spec;
+  spec.obstacle = guidance::Circle{guidance::Vec2(300, 12), 6.0};
+  spec.side = guidance::Side::Left;
+  spec.clearance = 6;
+  const guidance::Detour detour = guidance::plan_detour(lane, 200, spec);
+  StraightLeader leader;
+  leader.x.x = leader_x;
+  leader.x.y = leader_y;
+  vehicle::State x;
+  x.x = 200;
+  x.y = 10;
+  x.u = 1.5;
+  control::FormationAvoider avoid(f.params, f.gains, &detour.path, 0.0);
+  DetourRun r;
+  for (int k = 0; k < 2000 && !avoid.done(); ++k) {
+    leader.x.u = speed(k * f.gains.h);
+    const control::Command c = avoid.update(leader.x, x, leader.x.u);
+    x = f.integrator.advance(x, c.input, f.gains.h);
+    leader.advance(f.gains.h);
+    r.max_ahead = std::max(r.max_ahead, x.x - leader.x.x);
+    r.min_u = std::min(r.min_u, x.u);
+    r.max_u = std::max(r.max_u, x.u);
+  }
+  r.done = avoid.done();
+  return r;
+}
+
+TEST(AvoidanceInFormation, FollowerFarAbeamOfItsLeaderDoesNotRunAhead) {
+  // The leader 25 m to the side (on a detour of its own): the distance
+  // cannot come below 25 m, but the raw s - s* in the speed and k6 terms
+  // drove the follower to 2.5 m/s and 35 m ahead of its leader.
+  Fixture f;
+  const DetourRun r = detour_beside(f, 206, -15, [](double) { return 1.5; });
+  EXPECT_TRUE(r.done);
+  EXPECT_LT(r.max_ahead, 0.0);
+  std::printf("detour 25 m abeam of the leader: at most %.1f m ahead of it, speed up to %.2f m/s\n", r.max_ahead, r.max_u);
+}
+
+TEST(AvoidanceInFormation, BehindALeaderThatStopsItNeverGoesAstern) {
+  // The leader ahead on the lane brakes to rest: the follower too close on
+  // its detour backed along it at 0.5 m/s, where its heading loop no longer
+  // steers the motion.
+  Fixture f;
+  const DetourRun r = detour_beside(f, 210, 0, [](double t) { return std::max(0.0, 1.5 - 0.13 * t); });
+  EXPECT_GT(r.min_u, -1e-6);
+  EXPECT_LT(r.max_ahead, 0.0);
+  std::printf("detour behind a leader that stops: min speed %.3f m/s\n", r.min_u);
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
 // The hybrid mission end to end on a small area with one obstacle on the
 // first lane: supervisors in the loop, no violation, the paper's sequence.
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -9,6 +12,7 @@
 #include "sim/mission.h"
 #include "vehicle/params_io.h"
 #include "control/formation.h"
+#include "guidance/lawnmower.h"
 #include "report/coverage.h"
 #include "scenario/scenario_io.h"
 #include "sim/mission_setup.h"
@@ -70,14 +74,14 @@ TEST(Mission, SmallAreaFollowersKeepClearOfTheObstacle) {
   }
 }
 
-// KNOWN FAILURE, kept for the next session (docs/mission.md, known limits):
-// the obstacle is now kept clear of (above), but AUV2, keeping formation on
-// AUV1 while AUV1 is on its own detour and then gathers, closes to 1.6 m of
-// it at t = 129 s (and makes the KLF RMS 2.1 m); gathering on the wrong side
-// it then sits 2 s* behind its leader's ideal pose for over 1000 s, and the
-// leader, in G, runs the next lane without counting it: the area is not
-// covered in 2000 s.
-TEST(Mission, DISABLED_SmallAreaObstacleNextToTheLane) {
+// The obstacle 2 m off the first lane of a smaller area, end to end. It
+// failed on four defects after the clearance fix: AUV2 kept formation on an
+// AUV1 that was on its own detour and then braking to gather (1.57 m apart,
+// keep-left RMS 2.13 m); gathering from the wrong side behind a slow slot
+// chattered for over 1000 s; the leader, in G, ran past its lane's end and
+// fired BR for the old lane after MFR; the keeping law then ran a follower
+// up to 16.7 m/s.
+TEST(Mission, SmallAreaObstacleNextToTheLane) {
   const MissionResult r = run_mission(small_mission());
   std::printf("outcome: %s; time %.0f s; violations %d; min separation %.2f m; min clearance %.2f m; leader string in L(H): %d\n",
               r.outcome.c_str(), r.mission_time, r.violations, r.min_separation, r.min_clearance, r.leader_string_in_spec);
@@ -104,6 +108,80 @@ TEST(Mission, DISABLED_SmallAreaObstacleNextToTheLane) {
     if (next < 5 && e.vehicle == 0 && (e.event == wanted[next][0] || e.event == wanted[next][1])) ++next;
   }
   EXPECT_EQ(next, 5u);
+}
+
+// Per period, the mode of each vehicle (samples come one per vehicle and period).
+std::vector<std::vector<std::string>> modes_by_period(const MissionResult& r) {
+  std::vector<std::vector<std::string>> m;
+  for (const auto& smp : r.samples) {
+    if (smp.period >= m.size()) m.resize(smp.period + 1, std::vector<std::string>(r.names.size()));
+    m[smp.period][smp.vehicle] = r.mode_of_state[smp.vehicle][smp.sup_state];
+  }
+  return m;
+}
+
+TEST(Mission, AFollowerKeepsFormationOnlyOnALeaderThatKeepsOne) {
+  // AUV1 leads AUV2. It used to relay the group leader's messages as they
+  // came, so AUV2 kept formation on it while AUV1 was on its own detour
+  // (OFA, 2.2 m/s) and then gathering (braking to 0.46 m/s): 67 s in KLF
+  // with distance errors up to 9.4 m, and 1.57 m apart. Now AUV1 sends AUV2
+  // ML/MR when it leaves its formation and MFL/MFR once it keeps one and
+  // AUV2 is gathered for it, each only where AUV2's specification accepts it.
+  const MissionResult r = run_mission(small_mission());
+  EXPECT_EQ(r.violations, 0);
+  const auto modes = modes_by_period(r);
+  const auto keeps = [](const std::string& m) { return m == "KLF" || m == "KRF"; };
+  // A message takes the link delay (0.5 s) and a period to act.
+  const std::size_t grace = static_cast<std::size_t>(std::ceil(1.0 / r.h));
+  std::size_t since_leader_kept = 0, blind = 0, periods_auv1_off = 0;
+  for (const auto& m : modes) {
+    since_leader_kept = keeps(m[1]) && m[1] == m[2] ? 0 : since_leader_kept + 1;
+    if (!keeps(m[1])) ++periods_auv1_off;
+    if (keeps(m[2]) && since_leader_kept > grace) ++blind;
+  }
+  EXPECT_GT(periods_auv1_off, 300u);  // AUV1 does leave its formation (own detour, gathering)
+  EXPECT_EQ(blind, 0u) << blind * r.h << " s of AUV2 keeping formation on an AUV1 not keeping it";
+  EXPECT_GT(r.min_separation, 3.0);
+}
+
+TEST(Mission, ALeaderStillGatheringAtItsLaneEndWaitsThere) {
+  // BR (and the lane count) exists only in a formation mode: a leader still
+  // in G at the end of its lane used to creep on, through the U-turn and
+  // along the next lane unseen by its supervisor, and fire BR for the old
+  // lane after MFR. Here the followers start 350 m behind, so the leader
+  // reaches the end of the first lane before they have gathered: it must
+  // wait there (its followers gather on a slot at rest), and every BR must
+  // come at the end of the lane it names.
+  MissionSetup s = small_mission();
+  s.obstacles.clear();
+  for (std::size_t i = 1; i < s.fleet.size(); ++i) s.fleet[i].start.x -= 350;
+  const MissionResult r = run_mission(s);
+  EXPECT_TRUE(r.completed) << r.outcome;
+  EXPECT_EQ(r.violations, 0);
+  EXPECT_TRUE(r.leader_string_in_spec);
+  EXPECT_GT(r.min_separation, 3.0);
+  const guidance::Lawnmower plan = guidance::plan_lawnmower(s.survey);
+  std::vector<int> borders(r.names.size(), 0);
+  double first_formation = -1, first_border = -1;
+  for (const auto& e : r.events) {
+    if (e.vehicle == 0 && e.event == "MFL" && first_formation < 0) first_formation = e.t;
+    if (e.event != "BR") continue;
+    ++borders[e.vehicle];
+    if (e.vehicle != 0) continue;
+    if (first_border < 0) first_border = e.t;
+    const int lane = std::stoi(e.note.substr(e.note.rfind(' ') + 1)) - 1;  // "end of lane N"
+    ASSERT_EQ(lane, borders[0] - 1) << e.t;                                // counted in order
+    const auto period = static_cast<std::uint32_t>(std::lround(e.t / r.h));
+    for (const auto& smp : r.samples) {
+      if (smp.vehicle != 0 || smp.period != period) continue;
+      EXPECT_LT((guidance::Vec2(smp.x.x, smp.x.y) - plan.lanes[lane].end).norm(), 5.0) << "BR at t = " << e.t;
+    }
+  }
+  // The formation is made at the end of the first lane, where the leader
+  // waited, and BR follows at once.
+  EXPECT_GT(first_formation, 0);
+  EXPECT_LE(first_border - first_formation, 1.0);
+  for (std::size_t v = 1; v < r.names.size(); ++v) EXPECT_EQ(borders[v], borders[0]) << r.names[v];
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 #include "des/model_io.h"
 #include "des/phi.h"
 #include "des/synthesis.h"
+#include "mission/message_shadow.h"
 #include "mission/supervisor.h"
+#include "control/noise.h"
 
 namespace shoal::mission {
 namespace {
@@ -77,6 +79,70 @@ TEST(Supervisor, ThePapersLeaderScenarioRunsAndForbiddenEventsAreRefused) {
   }
   const auto en = s.enabled_controllable();
   EXPECT_TRUE(en.empty());  // in PFL the leader has no controllable move (Table I row 2)
+}
+
+struct Follower {
+  des::Automaton plant = des::read_automaton(std::string(SHOAL_SOURCE_DIR) + "/models/des/follower_plant.yaml");
+  des::Automaton spec = des::read_automaton(std::string(SHOAL_SOURCE_DIR) + "/models/des/follower_spec.yaml");
+  des::SynthesisResult synthesis = des::synthesize({{&plant}, {&spec}});
+};
+
+TEST(MessageShadow, PlansTheShortestMessagesTheFollowerAccepts) {
+  using E = MessageShadow::Event;
+  Follower f;
+  MessageShadow m(f.spec);
+  std::array<E, 2> seq;
+  // Start (G1): gathering left, as after ML.
+  EXPECT_EQ(m.last(), E::ML);
+  EXPECT_EQ(m.plan(E::ML, false, seq), 0);
+  ASSERT_EQ(m.plan(E::MFR, false, seq), 2);  // right formation first: not from G1
+  EXPECT_EQ(seq[0], E::MR);
+  EXPECT_EQ(seq[1], E::MFR);
+  ASSERT_EQ(m.plan(E::MFL, false, seq), 1);
+  m.apply(E::MR);  // G2
+  ASSERT_EQ(m.plan(E::MFL, false, seq), 2);
+  EXPECT_EQ(seq[0], E::ML);
+  m.apply(E::MFR);  // KF
+  EXPECT_EQ(m.plan(E::MFR, false, seq), 0);
+  EXPECT_EQ(m.plan(E::MFR, true, seq), 1);  // again: a follower back in G after its own detour
+  // Leader lost: what was commanded is unknown, and every message is accepted.
+  m.apply(E::LL);
+  EXPECT_EQ(m.plan(E::ML, false, seq), 1);
+  m.apply(E::LF);
+  EXPECT_TRUE(m.allows(E::MFL) && m.allows(E::MFR) && m.allows(E::ML) && m.allows(E::MR));
+}
+
+TEST(MessageShadow, EveryPlannedMessageIsAcceptedByTheFollowersSupervisor) {
+  // A seeded walk: the follower's own events (OD, FSD, BR, LL, LF, timeout)
+  // whenever its plant can take them, and a leader that asks for a random
+  // command, sent as the shadow plans it. The follower's supervisor must
+  // fire every message.
+  using E = MessageShadow::Event;
+  Follower f;
+  Supervisor sup(f.synthesis, "AUV2");
+  MessageShadow m(f.spec);
+  control::BoundedNoise rng(7);
+  const char* own[] = {"OD", "FSD", "BR", "LL", "LF", "timeout"};
+  int sent = 0;
+  for (int step = 0; step < 5000; ++step) {
+    if (rng.unit() < 0.5) {
+      const char* e = own[static_cast<int>(rng.unit() * 6)];
+      if (!sup.enabled(*sup.events().find(e))) continue;
+      ASSERT_EQ(sup.fire(e), FireResult::Fired);
+      if (std::string(e) == "LL") m.apply(E::LL);
+      if (std::string(e) == "LF") m.apply(E::LF);
+      continue;
+    }
+    std::array<E, 2> seq;
+    const int n = m.plan(static_cast<E>(static_cast<int>(rng.unit() * 4)), rng.unit() < 0.3, seq);
+    for (int i = 0; i < n; ++i) {
+      ASSERT_EQ(sup.fire(std::string(MessageShadow::kNames[seq[i]])), FireResult::Fired)
+          << "step " << step << ": " << MessageShadow::kNames[seq[i]] << " in " << sup.state_name();
+      m.apply(seq[i]);
+      ++sent;
+    }
+  }
+  EXPECT_GT(sent, 1000);
 }
 
 }  // namespace

@@ -415,7 +415,8 @@ const char* kGood =
     "Y_vv: -394\n"          // 12
     "N_uv: -228\n"          // 13
     "N_vv: 0\n"             // 14
-    "N_ur: -1934\n";        // 15
+    "N_ur: -1934\n"         // 15
+    "max_speed: 3.0\n";     // 16
 
 std::string replace_line(const std::string& text, const std::string& key, const std::string& line) {
   std::string out;
@@ -442,12 +443,13 @@ TEST(VehicleFile, GoodFileLoadsAndEqualsTheShippedOne) {
   EXPECT_EQ(p.source, scratch("good.yaml", kGood).string());
   EXPECT_EQ(p.N_ur, paper().N_ur);
   EXPECT_EQ(p.Y_vv, paper().Y_vv);
+  EXPECT_EQ(p.max_speed, paper().max_speed);
 }
 
 TEST(VehicleFile, BadFilesAreOneInputErrorNamingFileLineAndKey) {
   const std::string g = kGood;
   const Refusal cases[] = {
-      {g + "X_uv: 3\n", 16, "unknown key 'X_uv'"},
+      {g + "X_uv: 3\n", 17, "unknown key 'X_uv'"},
       {replace_line(g, "m", ""), 1, "missing key 'm'"},
       {replace_line(g, "m", "m: 0"), 3, "m = 0"},
       {replace_line(g, "m", "m: -2200"), 3, "must be > 0"},
@@ -463,7 +465,10 @@ TEST(VehicleFile, BadFilesAreOneInputErrorNamingFileLineAndKey) {
       {replace_line(g, "N_ur", "N_ur: [1, 2]"), 15, "N_ur"},
       {replace_line(g, "stand_in", "stand_in: maybe"), 2, "stand_in"},
       {replace_line(g, "stand_in", ""), 1, "missing key 'stand_in'"},
-      {g + "m: 2300\n", 16, "duplicate key 'm' (first on line 3)"},
+      {g + "m: 2300\n", 17, "duplicate key 'm' (first on line 3)"},
+      // The top speed bounds what the controllers may ask for: required, no default.
+      {replace_line(g, "max_speed", ""), 1, "missing key 'max_speed'"},
+      {replace_line(g, "max_speed", "max_speed: 0"), 16, "max_speed = 0 m/s must be > 0"},
       {"m: [1, 2\n", 2, "YAML syntax error"},
       {"- 1\n- 2\n", 1, "expected a mapping"},
   };
