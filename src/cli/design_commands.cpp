@@ -64,6 +64,8 @@ std::string law_line(const ds::LawCertificate& c) {
   for (std::size_t i = 0; i < c.states.size(); ++i) s += fmt::format(" {} {:.4g}", c.states[i], c.bounds(static_cast<Eigen::Index>(i)));
   s += fmt::format("; feedback at most {:.0f} % / {:.0f} % of F_s / G_s", 100 * c.force_share, 100 * c.torque_share);
   if (c.law == ds::Law::gathering) s += fmt::format("; admissible set within {} periods", c.periods);
+  if (std::any_of(c.cuts.begin(), c.cuts.end(), [](int k) { return k > 1; }))
+    s += "; a union over parameter pieces: holds while the parameters stay in one piece (constant curvature)";
   return s;
 }
 
@@ -185,10 +187,14 @@ void verify_command(const DesignOptions& o) {
       continue;
     }
     const ds::VerifyReport v = ds::verify(c.law, l.gains, l.box, c, vo);
-    all = all && v.passed();
-    rep.line(fmt::format("{}: {} ({} exceedances, {} diverged runs, {:.1f} % of periods saturated)",
-                         ds::law_name(c.law), v.passed() ? "passed" : "FAILED", v.exceedances, v.diverged,
-                         100 * v.saturated_share));
+    // A certificate holds only under its assumptions: a run that breaks one
+    // fails verification even when no bound is exceeded.
+    const bool assumptions_hold = v.assumption_violations == 0;
+    all = all && v.passed() && assumptions_hold;
+    rep.line(fmt::format("{}: {} ({} exceedances, {} diverged runs, {:.1f} % of periods saturated){}",
+                         ds::law_name(c.law), v.passed() ? "no bound exceeded" : "FAILED", v.exceedances, v.diverged,
+                         100 * v.saturated_share,
+                         assumptions_hold ? "" : "; the certificate's assumptions do NOT hold in these runs"));
     ordered_json vars = ordered_json::array();
     for (const auto& x : v.variables) {
       rep.line(fmt::format("  {:<8} observed {:<10.4g} certified {:<10.4g} observed/certified {:.3f}{}", x.name,
@@ -198,7 +204,9 @@ void verify_command(const DesignOptions& o) {
     for (const auto& x : v.assumptions)
       rep.line(fmt::format("  assumed  {:<18} observed {:<10.4g} assumed {:<10.4g}{}", x.name, x.observed, x.certified,
                            x.exceeded() ? "  (assumption violated)" : ""));
-    j["passed"] = v.passed();
+    j["bounds_hold"] = v.passed();
+    j["assumptions_hold"] = assumptions_hold;
+    j["passed"] = v.passed() && assumptions_hold;
     j["exceedances"] = v.exceedances;
     j["variables"] = vars;
     laws.push_back(j);

@@ -9,8 +9,9 @@
 //
 // Inside each period the follower samples s and theta mu times (at
 // t_k-1 + nu h / mu); at t_k the filters and observers give
-//   ds_k = sum lambda_nu (s_nu - s*),   z_k+1 = sum a_nu (s_nu - s*) + b z_k
-// (and the same for theta), and the law holds over [t_k, t_k + h)
+//   ds_k = sum lambda_nu (s_nu - s*),   z_k = sum a_nu (s_nu - s*) + b z_k-1
+// (and the same for theta: the observer is updated with the period just
+// elapsed and used at once), and the law holds over [t_k, t_k + h)
 //   F = d_u + sat(k1 ds_k + k2 z_k, F_s),  G = d_r + sat(k3 dtheta_k + k4 ztheta_k, G_s).
 #include <array>
 

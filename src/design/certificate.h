@@ -33,6 +33,10 @@ struct LawCertificate {
   // (V_k+lift <= M V_k + c); the parameter box was cut into `subdivisions`
   // pieces per parameter to enclose the lifted maps (design/lifted.cpp).
   int lift = 1, subdivisions = 1;
+  // Lifted: pieces per parameter (times subdivisions). Any piece count above
+  // one makes the certificate a union: it holds while the parameters stay in
+  // one piece (a constant curvature along an arc), not across a switch.
+  std::vector<int> cuts;
   Eigen::MatrixXd M;                // comparison matrix, blocks x blocks, >= 0
   Eigen::VectorXd c;                // comparison offset, one per block
   double rho = 0;                   // spectral radius of M

@@ -79,6 +79,8 @@ void emit_law(YAML::Emitter& out, const LawCertificate& c) {
   if (!c.valid) out << YAML::Key << "reason" << YAML::Value << c.reason;
   out << YAML::Key << "lift" << YAML::Value << c.lift;
   out << YAML::Key << "subdivisions" << YAML::Value << c.subdivisions;
+  out << YAML::Key << "cuts" << YAML::Value;
+  emit_list(out, c.cuts);
   out << YAML::Key << "states" << YAML::Value;
   emit_list(out, c.states);
   out << YAML::Key << "blocks" << YAML::Value;
@@ -100,6 +102,41 @@ void emit_law(YAML::Emitter& out, const LawCertificate& c) {
   out << YAML::Key << "torque_share" << YAML::Value << c.torque_share;
   if (c.law == Law::gathering) out << YAML::Key << "periods" << YAML::Value << c.periods;
   out << YAML::EndMap;
+}
+
+void emit_box(YAML::Emitter& out, const UncertaintyBox& box) {
+  out << YAML::BeginMap;
+  out << YAML::Key << "coefficients" << YAML::Value << YAML::BeginMap;
+  for (std::size_t i = 0; i < box.names.size(); ++i) out << YAML::Key << box.names[i] << YAML::Value << box.relative[i];
+  out << YAML::EndMap;
+  out << YAML::Key << "speed" << YAML::Value << YAML::Flow << YAML::BeginSeq << box.speed.lo << box.speed.hi
+      << YAML::EndSeq;
+  out << YAML::Key << "curvature" << YAML::Value << box.curvature;
+  out << YAML::Key << "leader_curvature" << YAML::Value << box.leader_curvature;
+  const MeasurementBounds& m = box.measurement;
+  out << YAML::Key << "measurement" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  for (const auto& [k, v] : {std::pair{"s1", m.s1}, {"y1", m.y1}, {"psi", m.psi}, {"du", m.du}, {"dr", m.dr},
+                             {"distance", m.distance}, {"bearing", m.bearing}})
+    out << YAML::Key << k << YAML::Value << v;
+  out << YAML::EndMap;
+  out << YAML::Key << "gathering" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "along"
+      << YAML::Value << box.gathering_along << YAML::Key << "across" << YAML::Value << box.gathering_across
+      << YAML::EndMap;
+  out << YAML::Key << "avoidance_geometry" << YAML::Value << YAML::Flow << YAML::BeginSeq << box.avoidance_geometry.lo
+      << box.avoidance_geometry.hi << YAML::EndSeq;
+  out << YAML::Key << "side_slip" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "rate"
+      << YAML::Value << box.side_slip_rate << YAML::Key << "acceleration" << YAML::Value
+      << box.side_slip_acceleration << YAML::Key << "estimate_error" << YAML::Value << box.side_slip_estimate_error
+      << YAML::EndMap;
+  out << YAML::EndMap;
+}
+
+// The box as the certificate echoes it, normalized for comparison.
+std::string box_echo(const UncertaintyBox& box) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(12);
+  emit_box(out, box);
+  return YAML::Dump(YAML::Load(out.c_str()));
 }
 
 Eigen::MatrixXd read_matrix(control::KeyReader& r, const std::string& key) {
@@ -151,8 +188,18 @@ LawCertificate read_law(control::KeyReader r, Law law) {
     r.mark_read("reason");
     c.reason = r.node()["reason"].as<std::string>();
   }
-  c.lift = static_cast<int>(r.number("lift", 1, 100000));
-  c.subdivisions = static_cast<int>(r.number("subdivisions", 1, 64));
+  // Bounded so that a recomputation stays within seconds.
+  c.lift = static_cast<int>(r.number("lift", 1, 1000));
+  c.subdivisions = static_cast<int>(r.number("subdivisions", 1, 4));
+  {
+    const YAML::Node n = r.node()["cuts"];
+    const auto v = r.numbers("cuts", n && n.IsSequence() ? n.size() : 0);
+    for (double x : v) {
+      if (!(x >= 1 && x <= 64 && x == std::floor(x)))
+        r.fail(n, fmt::format("'{}' must hold whole numbers from 1 to 64", r.path_of("cuts")));
+      c.cuts.push_back(static_cast<int>(x));
+    }
+  }
   c.states = read_names(r, "states");
   const auto n = static_cast<Eigen::Index>(c.states.size());
   {
@@ -160,6 +207,8 @@ LawCertificate read_law(control::KeyReader r, Law law) {
     const auto v = r.numbers("blocks", b && b.IsSequence() ? b.size() : 0);
     int total = 0;
     for (double x : v) {
+      if (!(x >= 1 && x <= static_cast<double>(n) && x == std::floor(x)))
+        r.fail(b, fmt::format("'{}' must hold whole numbers from 1 to {}", r.path_of("blocks"), n));
       c.blocks.push_back(static_cast<int>(x));
       total += static_cast<int>(x);
     }
@@ -197,21 +246,8 @@ std::string write_gains_file(const control::Gains& g, const CertificateFile& cer
   out << YAML::Key << "certificate" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "vehicle" << YAML::Value << cert.vehicle;
   out << YAML::Key << "uncertainty" << YAML::Value << cert.uncertainty;
-  out << YAML::Key << "box" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "coefficients" << YAML::Value << YAML::BeginMap;
-  for (std::size_t i = 0; i < box.names.size(); ++i) out << YAML::Key << box.names[i] << YAML::Value << box.relative[i];
-  out << YAML::EndMap;
-  out << YAML::Key << "speed" << YAML::Value << YAML::Flow << YAML::BeginSeq << box.speed.lo << box.speed.hi
-      << YAML::EndSeq;
-  out << YAML::Key << "curvature" << YAML::Value << box.curvature;
-  out << YAML::Key << "leader_curvature" << YAML::Value << box.leader_curvature;
-  const MeasurementBounds& m = box.measurement;
-  out << YAML::Key << "measurement" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  for (const auto& [k, v] : {std::pair{"s1", m.s1}, {"y1", m.y1}, {"psi", m.psi}, {"du", m.du}, {"dr", m.dr},
-                             {"distance", m.distance}, {"bearing", m.bearing}})
-    out << YAML::Key << k << YAML::Value << v;
-  out << YAML::EndMap;
-  out << YAML::EndMap;
+  out << YAML::Key << "box" << YAML::Value;
+  emit_box(out, box);
   out << YAML::Key << "laws" << YAML::Value << YAML::BeginMap;
   for (const LawCertificate& c : cert.laws) emit_law(out, c);
   out << YAML::EndMap << YAML::EndMap << YAML::EndMap;
@@ -227,7 +263,8 @@ std::optional<CertificateFile> parse_certificate(const std::string& text, const 
   CertificateFile f;
   r.mark_read("vehicle");
   r.mark_read("uncertainty");
-  r.mark_read("box");  // an echo for people; check uses the uncertainty file itself
+  r.mark_read("box");  // check compares it with the uncertainty file it is given
+  if (r.has("box")) f.box_echo = YAML::Dump(r.node()["box"]);
   if (!r.has("vehicle") || !r.has("uncertainty"))
     r.fail(r.node(), "missing key 'certificate.vehicle' or 'certificate.uncertainty'");
   f.vehicle = r.node()["vehicle"].as<std::string>();
@@ -254,6 +291,13 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
     }
     return out;
   }
+  // What the certificate was made for must be what it is checked against.
+  std::string mismatch;
+  if (!box.speed.contains(g.nominal_speed))
+    mismatch = fmt::format("nominal_speed {} is outside the box's speed range [{}, {}]", g.nominal_speed, box.speed.lo,
+                           box.speed.hi);
+  else if (stored->box_echo != box_echo(box))
+    mismatch = "the box echoed in the certificate differs from the uncertainty file " + box.source;
   auto redo = [&](const SampledModel& m, const LawCertificate& s) {
     return s.lift > 1 ? certify_lifted(m, s.lift, s.subdivisions) : certify_with(m, s.T, s.blocks);
   };
@@ -268,7 +312,13 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
       case Law::gathering: r.recomputed = certify_gathering(g, box); break;
     }
     const LawCertificate& c = r.recomputed;
-    if ((s.law == Law::formation || s.law == Law::avoidance) && !pf.valid) {
+    if (!mismatch.empty()) {
+      r.why = mismatch;
+    } else if (s.states != c.states) {
+      r.why = "the stored states are not the model's (names and order must match)";
+    } else if (s.lift > 1 && s.cuts != c.cuts) {
+      r.why = "the stored cuts are not the model's";
+    } else if ((s.law == Law::formation || s.law == Law::avoidance) && !pf.valid) {
       r.why = "the leader's path-following certificate does not hold";
     } else if (!c.valid) {
       r.why = c.reason;

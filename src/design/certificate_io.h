@@ -18,6 +18,7 @@ namespace shoal::design {
 struct CertificateFile {
   std::string vehicle, uncertainty;  // paths relative to the gains file's folder
   std::vector<LawCertificate> laws;  // path following, formation, avoidance, gathering
+  std::string box_echo;              // the echoed box, normalized (check compares it with the file)
 };
 
 // The gains file text: gains (control::parse_gains reads it back) and certificate.
@@ -36,8 +37,10 @@ struct CheckResult {
 
 // Every law recomputed with the stored method (lift, subdivisions; T and
 // blocks for one-period certificates) and compared with the stored one:
-// valid, rho and every bound no larger than stored (up to 1e-6 relative),
-// gathering periods no more. With no stored certificate, certify_all().
+// the same states by name and order, the same cuts, valid, rho and every
+// bound no larger than stored (up to 1e-6 relative), gathering periods no
+// more; the gains' nominal speed inside the box and the echoed box equal to
+// the uncertainty file's. With no stored certificate, certify_all().
 std::vector<CheckResult> check_certificates(const control::Gains& g, const UncertaintyBox& box,
                                             const CertificateFile* stored);
 

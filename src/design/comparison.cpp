@@ -284,7 +284,9 @@ LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T,
   }
   if (!converged) return fail("the remainder bounds do not close (no fixed point within 500 iterations)");
   // Step just above the fixed point and show invariance there: M b + c(b) <= b.
-  b = b * (1 + 1e-6) + Eigen::VectorXd::Constant(nb, 1e-12);
+  // (1 + d) b* + (I - M)^-1 eps leaves M b + c(b*) <= b - eps: room for the
+  // remainder's growth (a constant slack fails where rows of M sum above 1).
+  b = b * (1 + 1e-6) + lu.solve(Eigen::VectorXd::Constant(nb, 1e-12));
   bool ok = true;
   cert.c = offset(b, &ok);
   if (!cert.c.allFinite() || (cert.c.array() < 0).any() || (b.array() < 0).any())

@@ -25,6 +25,8 @@ struct BoxTerms {
   double m_r_nominal = 0;
   double m_ur_max = 0, yuv_min = 0;  // sway: |v| <= m_ur r / |Y_uv| (needs Y_uv < 0)
   double dX_uu = 0, dX_vv = 0, dN_uv = 0, dN_vv = 0, dN_ur = 0;
+  double X_uu = 0, X_vv = 0, N_uv = 0, N_vv = 0, N_ur = 0, Y_uv = 0, Y_vv = 0;  // largest magnitudes
+  double m_v_min = 0;
   bool sway_stable = false;
 
   explicit BoxTerms(const UncertaintyBox& b) {
@@ -35,7 +37,12 @@ struct BoxTerms {
     a_r = {1 / mr_hi, 1 / mr_lo};
     m_r_nominal = b.nominal.m_r();
     m_ur_max = b.hi.m - b.lo.Y_r;
-    sway_stable = b.hi.Y_uv < 0;
+    // Also Y_v|v| <= 0: cross-flow drag that pushed sideways would break the bound.
+    sway_stable = b.hi.Y_uv < 0 && b.hi.Y_vv <= 0;
+    auto most = [&](double P::*f) { return std::max(std::abs(b.lo.*f), std::abs(b.hi.*f)); };
+    X_uu = most(&P::X_uu), X_vv = most(&P::X_vv), N_uv = most(&P::N_uv), N_vv = most(&P::N_vv);
+    N_ur = most(&P::N_ur), Y_uv = most(&P::Y_uv), Y_vv = most(&P::Y_vv);
+    m_v_min = b.lo.m - b.hi.Y_vdot;
     yuv_min = std::abs(b.hi.Y_uv);
     dX_uu = half_width(b, &P::X_uu);
     dX_vv = half_width(b, &P::X_vv);
@@ -54,6 +61,31 @@ struct BoxTerms {
   // Model mismatch left by the feedforward (|d_nominal - d_true|).
   double surge_mismatch(double u, double v) const { return dX_uu * u * u + dX_vv * v * v; }
   double yaw_mismatch(double u, double v, double r) const { return dN_uv * u * v + dN_vv * v * v + dN_ur * u * r; }
+  // The feedforward cancels d_u and d_r at the sample and holds them: inside
+  // the period the plant's own d_u, d_r move with the state. Their change for
+  // changes du, dv, dr of u, v, r within the period:
+  // The parts through the vehicle's own speed and yaw rate (d_u by u, d_r by
+  // r) are damping: they oppose the change the held force or torque makes,
+  // so they lower the input's gain over the period rather than add a
+  // disturbance of either sign (gain_factor below); the rest is here.
+  double surge_drift(double u, double v, double du, double dv) const {
+    (void)u, (void)du;
+    return 2 * X_vv * v * dv;
+  }
+  double yaw_drift(double u, double v, double r, double du, double dv, double dr) const {
+    (void)dr;
+    return N_uv * (u * dv + v * du) + 2 * N_vv * v * dv + N_ur * r * du;
+  }
+  // A force F held over h against damping kappa (x' = a F - kappa (x - x_k))
+  // moves x by a F (1 - e^(-kappa h)) / kappa >= a F h (1 - kappa h / 2).
+  static double gain_factor(double kappa, double h) { return 1 - kappa * h / 2; }
+  double kappa_u(double u_max) const { return a_u.hi * 2 * X_uu * u_max; }
+  double kappa_r(double u_max) const { return a_r.hi * N_ur * u_max; }
+  // The input gains of the models: their box with the damping's loss inside a period.
+  Interval a_u_model(double u_max, double h) const { return {a_u.lo * gain_factor(kappa_u(u_max), h), a_u.hi}; }
+  Interval a_r_model(double u_max, double h) const { return {a_r.lo * gain_factor(kappa_r(u_max), h), a_r.hi}; }
+  // A bound on |v'| from the sway equation.
+  double sway_rate(double u, double v, double r) const { return (m_ur_max * u * r + Y_uv * u * v + Y_vv * v * v) / m_v_min; }
 };
 
 Eigen::VectorXd invalid(Eigen::Index n) { return Eigen::VectorXd::Constant(n, kInf); }
@@ -79,6 +111,7 @@ struct PathEnvelope {
   double du = 0, dr = 0, psi = 0, y1 = 0, s1 = 0;  // intra-period bounds
   double u_lo = 0, u_hi = 0, r = 0, v = 0, vt = 0;
   double surge = 0, yaw = 0;                       // mismatch forces
+  double surge_drift = 0, yaw_drift = 0;           // the held feedforward's error inside the period
   bool ok = false;
 };
 
@@ -90,16 +123,21 @@ PathEnvelope path_envelope(const BoxTerms& t, const UncertaintyBox& b, double h,
     const PathEnvelope q = p;
     p.u_lo = b.speed.lo - p.du;
     p.u_hi = b.speed.hi + p.du;
-    if (p.u_lo <= 0.1) return p;
+    if (p.u_lo <= 0.1 || p.u_hi > b.speed.hi + 1.0) return p;  // 1.0: the models' u_top
     p.r = p.dr + curvature * b.speed.hi + b.side_slip_rate;
     p.v = t.sway(p.r);
     if (!std::isfinite(p.v)) return p;
     p.vt = std::hypot(p.u_hi, p.v);
     p.surge = t.surge_mismatch(p.u_hi, p.v);
     p.yaw = t.yaw_mismatch(p.u_hi, p.v, p.r);
-    p.du = e(i_du) + h * t.a_u.hi * (F + p.surge);
-    p.dr = e(i_dr) + h * (t.a_r.hi * (G + p.yaw) + t.inertia_mismatch() * b.side_slip_acceleration +
-                          t.a_r.hi * t.m_r_nominal * b.side_slip_estimate_error);
+    const double Du = h * t.a_u.hi * (F + p.surge + p.surge_drift);
+    const double Dr = h * (t.a_r.hi * (G + p.yaw + p.yaw_drift) + t.inertia_mismatch() * b.side_slip_acceleration +
+                           t.a_r.hi * t.m_r_nominal * b.side_slip_estimate_error) + h * b.side_slip_acceleration;
+    const double Dv = h * t.sway_rate(p.u_hi, p.v, p.r);
+    p.surge_drift = t.surge_drift(p.u_hi, p.v, Du, Dv);
+    p.yaw_drift = t.yaw_drift(p.u_hi, p.v, p.r, Du, Dv, Dr);
+    p.du = e(i_du) + Du;
+    p.dr = e(i_dr) + Dr;
     p.psi = e(i_psi) + h * p.dr;
     p.y1 = e(i_y1) + h * (p.vt * p.psi + curvature * b.speed.hi * p.s1);
     p.s1 = e(i_s1) + h * (p.du + p.v * p.v / (2 * p.u_lo) + curvature * b.speed.hi * p.y1);
@@ -120,7 +158,9 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
   m.states = {"s1", "du", "y1", "psi", "dr"};
   const BoxTerms t(box);
   m.param_names = {"a_u", "a_r", "speed", "curvature"};
-  m.params = {t.a_u, t.a_r, box.speed, {-box.curvature, box.curvature}};
+  // Speeds up to u_top are considered (the remainder refuses faster).
+  const double u_top = box.speed.hi + 1.0;
+  m.params = {t.a_u_model(u_top, g.h), t.a_r_model(u_top, g.h), box.speed, {-box.curvature, box.curvature}};
   m.nominal = {1 / box.nominal.m_u(), 1 / box.nominal.m_r(), box.speed.mid(), 0.0};
   const double h = g.h;
   const control::PathFollowingGains k = g.path_following;
@@ -151,7 +191,8 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
   m.torque_noise = m.torque_row;
   m.force_sat = g.saturation.force;
   m.torque_sat = g.saturation.torque;
-  m.limits = {{0, k.s1_limit}, {2, k.y1_limit}};
+  // The nested saturations act on measured errors: the bound plus the error must stay below.
+  m.limits = {{0, k.s1_limit - box.measurement.s1}, {2, k.y1_limit - box.measurement.y1}};
   m.subsystems = {2, 3};
   m.cuts = {1, 1, 1, 9};  // the curvature: constant along each arc of a path
   const Eigen::VectorXd noise = m.noise;
@@ -167,12 +208,19 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
     // s1' - du - c u_d y1_k = (v_t - u) + v_t (cos psi - 1) + c u_d (y1 - y1_k)
     w(0) = p.v * p.v / (2 * p.u_lo) + p.vt * p.psi * p.psi / 2 + cV * (p.y1 - e(2));
     // du' - a_u F = a_u (d_u,nominal - d_u)
-    w(1) = t.a_u.hi * p.surge;
+    w(1) = t.a_u.hi * (p.surge + p.surge_drift);
     // y1' - u_d psi + c u_d s1_k = (v_t - u_d) sin psi + u_d (sin psi - psi) - c u_d (s1 - s1_k)
     w(2) = (p.du + p.v * p.v / (2 * p.u_lo)) * p.psi + p.u_hi * std::pow(p.psi, 3) / 6 + cV * (p.s1 - e(0));
-    w(3) = 0;
-    // dr' - a_r G: drag mismatch, beta'' the inertia mismatch leaves, the estimate's error
-    w(4) = t.a_r.hi * p.yaw + t.inertia_mismatch() * box.side_slip_acceleration +
+    // The damping inside the period lowers the torque's effect on dr by about
+    // kappa h / 2 (the model's gain range) but on psi by kappa h / 3: the
+    // difference, a_r G kappa h^3 / 12 over the period, as a rate here (and
+    // its share in y1 above).
+    const double kappa = t.kappa_r(box.speed.hi + 1.0);
+    w(3) = t.a_r.hi * G * kappa * h * h / 12;
+    w(2) += p.u_hi * t.a_r.hi * G * kappa * h * h * h / 24;
+    // dr' - a_r G: drag mismatch and its drift in the period, beta'' the
+    // inertia mismatch leaves, the estimate's error
+    w(4) = t.a_r.hi * (p.yaw + p.yaw_drift) + t.inertia_mismatch() * box.side_slip_acceleration +
            t.a_r.hi * t.m_r_nominal * box.side_slip_estimate_error;
     Eigen::MatrixXd A0 = Eigen::MatrixXd::Zero(5, 5);
     A0(0, 1) = 1;
@@ -192,7 +240,8 @@ SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box,
   m.states = {"s1", "du", "ds", "y1", "psi", "dr"};
   const BoxTerms t(box);
   m.param_names = {"a_u", "a_r", "speed", "geometry"};
-  m.params = {t.a_u, t.a_r, box.speed, box.avoidance_geometry};
+  const double u_top = box.speed.hi + 1.0;
+  m.params = {t.a_u_model(u_top, g.h), t.a_r_model(u_top, g.h), box.speed, box.avoidance_geometry};
   m.nominal = {1 / box.nominal.m_u(), 1 / box.nominal.m_r(), box.speed.mid(), box.avoidance_geometry.mid()};
   const double h = g.h, gamma = g.gathering.speed_gain;
   const control::PathFollowingGains k = g.path_following;
@@ -229,8 +278,9 @@ SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box,
   m.force_sat = g.saturation.force;
   m.torque_sat = g.saturation.torque;
   // Inside the certified set: no nested saturation, no speed clamp.
-  m.limits = {{0, k.s1_limit}, {2, std::min(k.ds_limit, g.gathering.max_extra_speed / std::max(gamma, 1e-9))},
-              {3, k.y1_limit}};
+  m.limits = {{0, k.s1_limit - box.measurement.s1},
+              {2, std::min(k.ds_limit, g.gathering.max_extra_speed / std::max(gamma, 1e-9)) - box.measurement.distance},
+              {3, k.y1_limit - box.measurement.y1}};
   m.subsystems = {3, 3};
   const Eigen::VectorXd noise = m.noise;
   const control::Saturation sat = g.saturation;
@@ -246,13 +296,17 @@ SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box,
     if (!p.ok) return invalid(6);
     Eigen::VectorXd w(6);
     w(0) = p.v * p.v / (2 * p.u_lo) + p.vt * p.psi * p.psi / 2;
-    w(1) = t.a_u.hi * p.surge;
+    w(1) = t.a_u.hi * (p.surge + p.surge_drift);
     // ds' + geo (u - u_l): the courses differ by the two heading errors (and side-slip).
     const double dchi = p.psi + leader_psi + std::atan(p.v / p.u_lo);
     w(2) = p.u_hi * dchi + p.du * dchi;
     w(3) = (p.du + p.v * p.v / (2 * p.u_lo)) * p.psi + p.u_hi * std::pow(p.psi, 3) / 6;
-    w(4) = 0;
-    w(5) = t.a_r.hi * p.yaw + t.inertia_mismatch() * box.side_slip_acceleration +
+    {
+      const double kappa = t.kappa_r(box.speed.hi + 1.0);  // as in path following
+      w(4) = t.a_r.hi * G * kappa * h * h / 12;
+      w(3) += p.u_hi * t.a_r.hi * G * kappa * h * h * h / 24;
+    }
+    w(5) = t.a_r.hi * (p.yaw + p.yaw_drift) + t.inertia_mismatch() * box.side_slip_acceleration +
            t.a_r.hi * t.m_r_nominal * box.side_slip_estimate_error;
     Eigen::MatrixXd A0 = Eigen::MatrixXd::Zero(6, 6);
     A0(0, 1) = 1;
@@ -277,7 +331,8 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
   m.states = {"ds", "dV", "dtheta", "dpsi", "r", "F", "G", "z_s", "z_theta"};
   const BoxTerms t(box);
   m.param_names = {"a_u", "a_r", "speed"};
-  m.params = {t.a_u, t.a_r, box.speed};
+  const double u_top = box.speed.hi + 1.0;
+  m.params = {t.a_u_model(u_top, g.h), t.a_r_model(u_top, g.h), box.speed};
   m.nominal = {1 / box.nominal.m_u(), 1 / box.nominal.m_r(), box.speed.mid()};
   const double h = g.h;
   const control::FormationGains k = g.formation;
@@ -380,13 +435,14 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
     Eigen::MatrixXd A0, B0;
     chain(box.speed.hi, t.a_u.hi, t.a_r.hi, A0, B0);
     const Eigen::MatrixXd A0_abs = A0.cwiseAbs();
-    const double u_top = box.speed.hi + leader_du;
-    held << std::abs(cphi) * leader_du + u_top * std::abs(sphi) * leader_psi, 0,
-        (std::abs(sphi) * leader_du + u_top * std::abs(cphi) * leader_psi) / s_star + beta_rate, beta_rate, 0;
+    const double u_lead = box.speed.hi + leader_du;
+    held << std::abs(cphi) * leader_du + u_lead * std::abs(sphi) * leader_psi, 0,
+        (std::abs(sphi) * leader_du + u_lead * std::abs(cphi) * leader_psi) / s_star + beta_rate, beta_rate, 0;
     bool closed = false;
     for (int it = 0; it < 200 && !closed; ++it) {
       const double u_lo = box.speed.lo - x(1), u_hi = box.speed.hi + x(1);
-      if (u_lo <= 0.1 || x(0) >= 0.5 * s_star || x(2) > 0.5 || x(3) > 0.5) return invalid(9);
+      if (u_lo <= 0.1 || u_hi > box.speed.hi + 1.0 || x(0) >= 0.5 * s_star || x(2) > 0.5 || x(3) > 0.5)
+        return invalid(9);
       const double v = t.sway(x(4) + beta_rate);
       if (!std::isfinite(v)) return invalid(9);
       // Beyond the linear parts and the held disturbances: second-order
@@ -399,9 +455,13 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
       const double drift_t = h * (std::abs(sphi) * leader_du_rate + u_hi * std::abs(cphi) * leader_psi_rate) / s_star;
       w(0) = second + drift_s;
       w(2) = (second + lin_t * x(0)) / (s_star - x(0)) + drift_t;
-      w(1) = t.a_u.hi * t.surge_mismatch(u_hi, v) + v * beta_rate * u_hi / u_lo;
-      w(3) = 0;  // beta' is held (its change is covered by the bound itself)
-      w(4) = t.a_r.hi * t.yaw_mismatch(u_hi, v, x(4));
+      const double Du = x(1) - e(1), Dr = x(4) - e(4), Dv = h * t.sway_rate(u_hi, v, x(4));
+      w(1) = t.a_u.hi * (t.surge_mismatch(u_hi, v) + t.surge_drift(u_hi, v, Du, Dv)) + v * beta_rate * u_hi / u_lo;
+      // beta' is held (its change is covered by the bound itself); the
+      // torque's lower effect on the course through damping, as in path following.
+      w(3) = t.a_r.hi * G * t.kappa_r(box.speed.hi + 1.0) * h * h / 12;
+      w(2) += w(3);
+      w(4) = t.a_r.hi * (t.yaw_mismatch(u_hi, v, x(4)) + t.yaw_drift(u_hi, v, x(4), Du, Dv, Dr));
       const Eigen::VectorXd next =
           e.head(5) + h * (A0_abs * x + B0.cwiseAbs() * Eigen::Vector2d(F, G) + w + held);
       closed = (next - x).cwiseAbs().maxCoeff() < 1e-13;
@@ -443,7 +503,8 @@ SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox
   m.states = {"du", "chi", "r"};
   const BoxTerms t(box);
   m.param_names = {"a_u", "a_r"};
-  m.params = {t.a_u, t.a_r};
+  const double u_top = box.speed.hi + g.gathering.max_extra_speed + 0.5;
+  m.params = {t.a_u_model(u_top, g.h), t.a_r_model(u_top, g.h)};
   m.nominal = {1 / box.nominal.m_u(), 1 / box.nominal.m_r()};
   const double h = g.h;
   const control::PathFollowingGains k = g.path_following;
@@ -480,10 +541,14 @@ SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox
                                               std::abs(k.k5) * (e(2) + box.measurement.dr));
     const double r = e(2) + h * t.a_r.hi * G + rates->course;  // intra-period, and the course command's own turn
     const double v = t.sway(r + box.side_slip_rate);
-    if (!std::isfinite(v) || e(1) > 0.5) return invalid(3);
+    if (!std::isfinite(v) || e(1) > 0.5 || e(0) > 0.5) return invalid(3);  // 0.5: within the model's u_top
     Eigen::VectorXd w(3);
-    const double r_w = h * t.a_r.hi * t.yaw_mismatch(u_hi, v, r);
-    w(0) = h * (t.a_u.hi * t.surge_mismatch(u_hi, v) + rates->speed);
+    const double F = std::min(sat.force, std::abs(k.k2) * (e(0) + box.measurement.du));
+    const double Du = h * t.a_u.hi * (F + t.surge_mismatch(u_hi, v)), Dr = r - e(2);
+    const double Dv = h * t.sway_rate(u_hi, v, r);
+    const double r_w =
+        h * t.a_r.hi * (t.yaw_mismatch(u_hi, v, r) + t.yaw_drift(u_hi, v, r, Du, Dv, Dr));
+    w(0) = h * (t.a_u.hi * (t.surge_mismatch(u_hi, v) + t.surge_drift(u_hi, v, Du, Dv)) + rates->speed);
     w(1) = h * (rates->course + box.side_slip_rate) + h * r_w / 2;
     w(2) = r_w;
     return w;

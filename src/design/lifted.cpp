@@ -118,12 +118,14 @@ LawCertificate lifted_box(const SampledModel& model, const std::vector<Interval>
   // `all` the remainder is evaluated at must contain what it yields.
   Eigen::VectorXd all = p.all * (1 + 1e-6);
   Pass check;
-  for (int k = 0; k < 20; ++k) {
+  bool contained = false;
+  for (int k = 0; k < 20 && !contained; ++k) {
     check = pass(all, &b);
     if (!check.ok) return fail("the errors leave the region where the remainder bounds hold");
-    if ((check.all.array() <= all.array()).all()) break;
-    all = check.all * (1 + 1e-9);
+    contained = (check.all.array() <= all.array()).all();
+    if (!contained) all = check.all * (1 + 1e-9);
   }
+  if (!contained) return fail("the absorbing set is not invariant (the bound between lifted steps does not close)");
   cert.c = check.c;
   if (((cert.M * b + cert.c).array() > b.array()).any() || (check.all.array() > all.array()).any())
     return fail("the absorbing set is not invariant (M b + c(b) <= b fails)");
@@ -158,6 +160,7 @@ LawCertificate certify_lifted(const SampledModel& model, int periods, int subdiv
     if (k == 0) out.first_pass = c.first_pass;
     else if (c.first_pass.size() == out.first_pass.size()) out.first_pass = out.first_pass.cwiseMax(c.first_pass);
     if (!c.valid) {
+      c.cuts = pieces;
       c.first_pass = out.first_pass;
       c.subdivisions = S;
       return c;
@@ -173,6 +176,7 @@ LawCertificate certify_lifted(const SampledModel& model, int periods, int subdiv
     }
   }
   out.subdivisions = S;
+  out.cuts = pieces;
   const Eigen::VectorXd& all = out.bounds;
   auto share = [&](const Eigen::RowVectorXd& row, const Eigen::RowVectorXd& noise_row, double level) {
     if (level <= 0) return 0.0;

@@ -30,8 +30,11 @@ using guidance::Vec2;
 
 // Detours are planned this much wider than the configured clearance, so that
 // the vehicle's tracking error (up to about 0.3 m on a lane, more in the turns
-// of a detour) does not take it inside the clearance it was given.
-constexpr double kTrackingAllowance = 1.0;  // m
+// of a detour) does not take it inside the clearance it was given. Measured
+// over seeds 1-16 of the default scenario: a follower in OFA, pushed by the
+// distance term, overshoots a detour's first turn by up to 2.4 m; with 1 m,
+// seeds 7, 9, 10 ended 4.2-4.8 m from the rock (5 m configured).
+constexpr double kTrackingAllowance = 3.0;  // m
 
 enum class Mode { G, PFL, PFR, PC, OA, W, S, KLF, KRF, OFA, Unknown };
 

@@ -52,7 +52,7 @@ TEST(DesignCli, DestabilizingGainsAreRefusedWithRhoReported) {
 TEST(DesignCli, BadUncertaintyFileIsOneMessageAndExitTwo) {
   std::ifstream in(kRoot + "/models/uncertainty/paper_auv_reduced.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), {});
-  text = std::regex_replace(text, std::regex(R"(\n  N_ur: 0.02)"), "\n  N_ur: fast");
+  text = std::regex_replace(text, std::regex(R"(\n  N_ur: [0-9.]+)"), "\n  N_ur: fast");
   const auto path = shoal::test::cli_scratch("bad_box.yaml");
   std::ofstream(path) << text;
   const auto r = run_shoal("design check " + kRoot + "/models/gains/hand_tuned.yaml --uncertainty " + path.string());
@@ -64,11 +64,12 @@ TEST(DesignCli, BadUncertaintyFileIsOneMessageAndExitTwo) {
 
 TEST(DesignCli, VerifyPathFollowingFindsNoErrorAboveItsBound) {
   const auto r = run_shoal("design verify " + kShipped + " --law path_following --runs 200 --json");
-  EXPECT_EQ(r.code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_TRUE(j["passed"].get<bool>()) << r.out;
   ASSERT_EQ(j["laws"].size(), 1u);
+  EXPECT_TRUE(j["laws"][0]["bounds_hold"].get<bool>()) << r.out;
   EXPECT_EQ(j["laws"][0]["exceedances"].get<int>(), 0) << r.out;
+  // The side-slip assumption is measured too; the exit code says whether it held.
+  EXPECT_EQ(r.code, j["laws"][0]["assumptions_hold"].get<bool>() ? 0 : 1) << r.out << r.err;
   for (const auto& v : j["laws"][0]["variables"]) EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>());
 }
 

@@ -8,6 +8,7 @@
 
 #include "design/comparison.h"
 #include "control/key_reader.h"
+#include "design/certificate_io.h"
 #include "design/laws.h"
 #include "des/input_error.h"
 #include "vehicle/params_io.h"
@@ -169,18 +170,26 @@ TEST(Design, UncertaintyFileErrorsNameTheKey) {
 namespace shoal::design {
 namespace {
 
-// The lifted certificate of the shipped path-following gains: shrinking the
-// box about its center never enlarges a bound (the center of A is fixed,
-// the radius and every remainder term shrink with the box).
-TEST(Design, LiftedBoundsShrinkWithTheBox) {
-  const control::Gains g = control::load_gains(SHOAL_SOURCE_DIR "/models/gains/synthesized_reduced.yaml");
+// The shipped path-following certificate (one period, its stored T):
+// shrinking the box about its center never enlarges a bound, and the
+// recomputation from the file gives the stored bounds.
+TEST(Design, ShippedCertificateBoundsShrinkWithTheBox) {
+  const std::string file = SHOAL_SOURCE_DIR "/models/gains/synthesized_reduced.yaml";
+  const control::Gains g = control::load_gains(file);
+  const auto cert = parse_certificate(control::read_text_file(file, "gains"), file);
+  ASSERT_TRUE(cert.has_value());
+  const LawCertificate& stored = cert->laws.front();
+  ASSERT_EQ(stored.law, Law::path_following);
+  ASSERT_TRUE(stored.valid);
   const UncertaintyBox box =
       load_uncertainty(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv_reduced.yaml", paper_auv());
-  const LawCertificate full = certify_lifted(path_following_model(g, box), 100, 1);
+  const LawCertificate full = certify_with(path_following_model(g, box), stored.T, stored.blocks);
   ASSERT_TRUE(full.valid) << full.reason;
+  for (Eigen::Index i = 0; i < full.bounds.size(); ++i) EXPECT_NEAR(full.bounds(i), stored.bounds(i), 1e-6 * stored.bounds(i));
   for (double f : {0.75, 0.5, 0.25, 0.0}) {
-    const LawCertificate c = certify_lifted(path_following_model(g, box.scaled(f)), 100, 1);
+    const LawCertificate c = certify_with(path_following_model(g, box.scaled(f)), stored.T, stored.blocks);
     ASSERT_TRUE(c.valid) << f << ": " << c.reason;
+    EXPECT_LE(c.rho, full.rho + 1e-12) << f;
     for (Eigen::Index i = 0; i < c.bounds.size(); ++i)
       EXPECT_LE(c.bounds(i), full.bounds(i) * (1 + 1e-9)) << f << " " << c.states[static_cast<std::size_t>(i)];
   }

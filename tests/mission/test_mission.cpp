@@ -249,6 +249,22 @@ TEST(Mission, ThePapersDefaultScenarioEndToEnd) {
   EXPECT_TRUE(in_order(r, 0, {{"ROA"}, {"MR"}, {"MFR"}}));
 }
 
+// Seed 1 is the required run; the margin must hold for the measurement
+// errors of any seed. With detours planned 1 m wider than the clearance,
+// seeds 7, 9 and 10 came within 4.2-4.8 m of the rock (a follower in OFA,
+// pushed by the distance term, overshoots the detour's first turn).
+TEST(Mission, DefaultScenarioKeepsTheMarginForEverySeed) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    scenario::Scenario s = scenario::default_scenario();
+    s.seed = seed;
+    const MissionResult r = run_mission(mission_setup(s));
+    EXPECT_TRUE(r.completed) << "seed " << seed << ": " << r.outcome;
+    EXPECT_GE(r.min_clearance, s.detour_clearance) << "seed " << seed;
+    EXPECT_GE(r.min_separation, 3.0) << "seed " << seed;
+    EXPECT_EQ(r.violations, 0) << "seed " << seed;
+  }
+}
+
 TEST(Mission, LinkOutageOfSixtySecondsIsHandledAsTheSupervisorsAllow) {
   const scenario::Scenario s = scenario::load_scenario(std::string(SHOAL_SOURCE_DIR) + "/scenarios/link_outage.yaml");
   ASSERT_FALSE(s.link_outages.empty());
