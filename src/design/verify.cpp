@@ -211,6 +211,19 @@ double plant_beta_rate(const vehicle::Params& plant, const vehicle::State& x, co
   return (x.u * d.v - x.v * d.u) / (x.u * x.u + x.v * x.v);
 }
 
+// One period of a leader and a follower under held inputs, the follower's
+// side-slip recorded; false when either state diverged (the run stops).
+bool advance_pair(RunResult& r, const vehicle::Params& follower, const vehicle::Integrator& plant,
+                  const vehicle::Integrator& leader_plant, vehicle::State& xf, vehicle::State& xl,
+                  const vehicle::Input& f_in, const vehicle::Input& l_in, double h, double estimate) {
+  const double b0 = plant_beta_rate(follower, xf, f_in);
+  xl = leader_plant.advance(xl, l_in, h);
+  xf = plant.advance(xf, f_in, h);
+  if (r.diverged(xf) || r.diverged(xl)) return false;
+  r.see_slip(b0, plant_beta_rate(follower, xf, f_in), h, estimate);
+  return true;
+}
+
 // The path-following law's estimate of beta'' at a sample: the difference of
 // its model-based beta' (control::path_errors, the function the law calls)
 // at this sample and the last, over h; 0 at the first sample, as in the law.
@@ -502,11 +515,7 @@ RunResult run_avoidance(const control::Gains& g, const UncertaintyBox& box, cons
     }
     ++r.periods;
     r.saturated += c.saturated;
-    const double b0 = plant_beta_rate(d.plant, xf, c.input);
-    xl = leader_plant.advance(xl, lc.input, h);
-    xf = plant.advance(xf, c.input, h);
-    if (r.diverged(xf) || r.diverged(xl)) break;
-    r.see_slip(b0, plant_beta_rate(d.plant, xf, c.input), h, beta_ddot_hat);
+    if (!advance_pair(r, d.plant, plant, leader_plant, xf, xl, c.input, lc.input, h, beta_ddot_hat)) break;
   }
   return r;
 }
@@ -609,11 +618,7 @@ RunResult run_gathering(const control::Gains& g, const UncertaintyBox& box, cons
     const control::Command c = gatherer.update(xl, xm, std::hypot(xl.u, xl.v));
     ++r.periods;
     r.saturated += c.saturated;
-    const double b0 = plant_beta_rate(d.plant, xf, c.input);
-    xl = leader_plant.advance(xl, lc.input, h);
-    xf = plant.advance(xf, c.input, h);
-    if (r.diverged(xf) || r.diverged(xl)) break;
-    r.see_slip(b0, plant_beta_rate(d.plant, xf, c.input), h, NAN);
+    if (!advance_pair(r, d.plant, plant, leader_plant, xf, xl, c.input, lc.input, h, NAN)) break;
   }
   return r;
 }
