@@ -150,6 +150,24 @@ PathEnvelope path_envelope(const BoxTerms& t, const UncertaintyBox& b, double h,
   return p;
 }
 
+// The remainder of the yaw chain (y1, psi, dr) that path following and
+// avoidance in formation share, as rates: the nonlinear y1 kinematics, the
+// damping's different share in psi than in dr (the model's gain range covers
+// dr: kappa h / 2; psi gets kappa h / 3, a difference of a_r G kappa h^3 / 12
+// over the period, and its share in y1), and in dr' - a_r G the drag mismatch
+// and its drift, the beta'' the inertia mismatch leaves, the estimate's error.
+Eigen::Vector3d yaw_chain_remainder(const BoxTerms& t, const UncertaintyBox& box, const PathEnvelope& p, double G,
+                                    double h) {
+  const double kappa = t.kappa_r(box.speed.hi + 1.0);
+  Eigen::Vector3d w;
+  w(0) = (p.du + p.v * p.v / (2 * p.u_lo)) * p.psi + p.u_hi * std::pow(p.psi, 3) / 6 +
+         p.u_hi * t.a_r.hi * G * kappa * h * h * h / 24;
+  w(1) = t.a_r.hi * G * kappa * h * h / 12;
+  w(2) = t.a_r.hi * (p.yaw + p.yaw_drift) + t.inertia_mismatch() * box.side_slip_acceleration +
+         t.a_r.hi * t.m_r_nominal * box.side_slip_estimate_error;
+  return w;
+}
+
 }  // namespace
 
 SampledModel path_following_model(const control::Gains& g, const UncertaintyBox& box) {
@@ -209,19 +227,9 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
     w(0) = p.v * p.v / (2 * p.u_lo) + p.vt * p.psi * p.psi / 2 + cV * (p.y1 - e(2));
     // du' - a_u F = a_u (d_u,nominal - d_u)
     w(1) = t.a_u.hi * (p.surge + p.surge_drift);
-    // y1' - u_d psi + c u_d s1_k = (v_t - u_d) sin psi + u_d (sin psi - psi) - c u_d (s1 - s1_k)
-    w(2) = (p.du + p.v * p.v / (2 * p.u_lo)) * p.psi + p.u_hi * std::pow(p.psi, 3) / 6 + cV * (p.s1 - e(0));
-    // The damping inside the period lowers the torque's effect on dr by about
-    // kappa h / 2 (the model's gain range) but on psi by kappa h / 3: the
-    // difference, a_r G kappa h^3 / 12 over the period, as a rate here (and
-    // its share in y1 above).
-    const double kappa = t.kappa_r(box.speed.hi + 1.0);
-    w(3) = t.a_r.hi * G * kappa * h * h / 12;
-    w(2) += p.u_hi * t.a_r.hi * G * kappa * h * h * h / 24;
-    // dr' - a_r G: drag mismatch and its drift in the period, beta'' the
-    // inertia mismatch leaves, the estimate's error
-    w(4) = t.a_r.hi * (p.yaw + p.yaw_drift) + t.inertia_mismatch() * box.side_slip_acceleration +
-           t.a_r.hi * t.m_r_nominal * box.side_slip_estimate_error;
+    // y1' - u_d psi + c u_d s1_k = (v_t - u_d) sin psi + u_d (sin psi - psi) - c u_d (s1 - s1_k), and the rest
+    w.tail(3) = yaw_chain_remainder(t, box, p, G, h);
+    w(2) += cV * (p.s1 - e(0));
     Eigen::MatrixXd A0 = Eigen::MatrixXd::Zero(5, 5);
     A0(0, 1) = 1;
     A0(2, 3) = p.vt;
@@ -300,14 +308,7 @@ SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box,
     // ds' + geo (u - u_l): the courses differ by the two heading errors (and side-slip).
     const double dchi = p.psi + leader_psi + std::atan(p.v / p.u_lo);
     w(2) = p.u_hi * dchi + p.du * dchi;
-    w(3) = (p.du + p.v * p.v / (2 * p.u_lo)) * p.psi + p.u_hi * std::pow(p.psi, 3) / 6;
-    {
-      const double kappa = t.kappa_r(box.speed.hi + 1.0);  // as in path following
-      w(4) = t.a_r.hi * G * kappa * h * h / 12;
-      w(3) += p.u_hi * t.a_r.hi * G * kappa * h * h * h / 24;
-    }
-    w(5) = t.a_r.hi * (p.yaw + p.yaw_drift) + t.inertia_mismatch() * box.side_slip_acceleration +
-           t.a_r.hi * t.m_r_nominal * box.side_slip_estimate_error;
+    w.tail(3) = yaw_chain_remainder(t, box, p, G, h);
     Eigen::MatrixXd A0 = Eigen::MatrixXd::Zero(6, 6);
     A0(0, 1) = 1;
     A0(2, 1) = box.avoidance_geometry.hi;
