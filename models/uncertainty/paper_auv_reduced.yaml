@@ -2,7 +2,8 @@
 # (models/gains/synthesized_reduced.yaml): a twentieth of paper_auv.yaml's
 # half-widths (+-0.25 % on mass and inertia, +-1 % on the hydrodynamic
 # derivatives, speed 1.495-1.505 m/s, curvature up to 0.006 1/m, side-slip
-# bounds 0.001), and a tenth of the simulation's measurement-error bounds.
+# bounds 0.001 for the laws that assume them), and a tenth of the
+# simulation's measurement-error bounds.
 # On the full example box no law certifies yet (docs/design.md).
 coefficients:
   m: 0.0025
@@ -33,7 +34,7 @@ gathering:               # initial offset from the slot, m
   along: 60
   across: 40
 avoidance_geometry: [0.3, 0.8]   # -d(s)/d(u_f - u_l): cos of the line of sight to the leader (0.51 at the slot)
-side_slip:               # ASSUMED, not proven by the certificate; `shoal design verify` measures them
+side_slip:               # ASSUMED by avoidance, formation and gathering (not by path following); `verify` measures them
   rate: 0.001             # |beta'|, rad/s
   acceleration: 0.001     # |beta''|, rad/s^2
   estimate_error: 0.001   # |beta'' - estimate| in the path-following feedforward, rad/s^2

@@ -84,12 +84,12 @@ void synth_command(const DesignOptions& o) {
   const std::string box_ref = fs::relative(fs::absolute(o.uncertainty), base).generic_string();
   // The file holds the gains to 12 digits: certify what it holds, so that
   // `shoal design check` recomputes exactly this certificate.
-  r.gains = control::parse_gains(ds::write_gains_file(r.gains, {vehicle_ref, box_ref, r.certificates}, box), o.out);
+  r.gains = control::parse_gains(ds::write_gains_file(r.gains, {vehicle_ref, box_ref, r.certificates, {}}, box), o.out);
   r.gains.source = o.out;
   r.certificates = ds::certify_all(r.gains, box);
   r.valid = std::all_of(r.certificates.begin(), r.certificates.end(), [](const auto& c) { return c.valid; });
   r.gains.certified = r.valid;
-  ds::CertificateFile file{vehicle_ref, box_ref, r.certificates};
+  ds::CertificateFile file{vehicle_ref, box_ref, r.certificates, {}};
   const std::string text = ds::write_gains_file(r.gains, file, box);
   // Written whole to a temporary, then moved: no partial gains file.
   const std::string tmp = o.out + ".tmp";

@@ -83,6 +83,13 @@ void PathFollower::set_path(const guidance::Path* path, double s0) {
   has_last_beta_dot_ = false;
 }
 
+void PathFollower::resume(double held_force, double last_beta_rate) {
+  last_force_ = held_force;
+  force_known_ = true;
+  last_beta_dot_ = last_beta_rate;
+  has_last_beta_dot_ = true;
+}
+
 bool PathFollower::target_at_end() const { return s_ >= path_->length(); }
 
 Command PathFollower::update(const vehicle::State& x, const PathErrors& error, double surge_extra) {

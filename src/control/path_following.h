@@ -53,6 +53,13 @@ class PathFollower {
  public:
   PathFollower(const vehicle::Params& params, const Gains& gains, const guidance::Path* path, double s0 = 0);
 
+  // Continues a law that has been running: the force it held over the last
+  // period and the model's beta' it computed at the last sample (so the
+  // next sample's beta'' is differenced, as in steady operation). Used to
+  // start a verification run anywhere in a certificate's set, whose states
+  // include that last beta'.
+  void resume(double held_force, double last_beta_rate);
+
   // Switches to another path (a detour, the next lane) with the target at s0.
   void set_path(const guidance::Path* path, double s0);
   // The command for [t_k, t_k + h) from the state at t_k; `error` is the

@@ -242,6 +242,24 @@ LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T,
   cert.T = T;
   const auto n = static_cast<Eigen::Index>(model.states.size());
   const auto nb = static_cast<Eigen::Index>(blocks.size());
+  // A stored T (a file) must fit the model before anything is computed with it.
+  long covered = 0;
+  for (int size : blocks) covered += size > 0 ? size : n + 1;
+  if (T.rows() != n || T.cols() != n || covered != n) {
+    cert.valid = false;
+    cert.reason = fmt::format("T is {} x {} with blocks covering {} states; the model has {} states", T.rows(),
+                              T.cols(), covered, n);
+    cert.absorbing = Eigen::VectorXd::Zero(nb);
+    cert.bounds = Eigen::VectorXd::Zero(n);
+    return cert;
+  }
+  if (Eigen::FullPivLU<Eigen::MatrixXd>(T).rank() < n) {
+    cert.valid = false;
+    cert.reason = "T is singular";
+    cert.absorbing = Eigen::VectorXd::Zero(nb);
+    cert.bounds = Eigen::VectorXd::Zero(n);
+    return cert;
+  }
   const Eigen::MatrixXd X = T.partialPivLu().inverse();
   const std::vector<int> ones(static_cast<std::size_t>(n), 1);
   Eigen::VectorXd c_noise;
@@ -307,6 +325,11 @@ LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T,
   };
   cert.force_share = share(model.force_row, model.force_noise, model.force_sat);
   cert.torque_share = share(model.torque_row, model.torque_noise, model.torque_sat);
+  if (model.feedback_slack) {
+    const Eigen::Vector2d extra = model.feedback_slack(cert.bounds);
+    if (model.force_sat > 0) cert.force_share += extra(0) / model.force_sat;
+    if (model.torque_sat > 0) cert.torque_share += extra(1) / model.torque_sat;
+  }
   if (cert.force_share > 1 || cert.torque_share > 1)
     return fail(fmt::format("saturation may be active on the absorbing set (force {:.2f}, torque {:.2f} of the level)",
                             cert.force_share, cert.torque_share));
@@ -314,6 +337,7 @@ LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T,
     if (cert.bounds(i) > level)
       return fail(fmt::format("'{}' may reach its nested saturation ({:.3g} > {:.3g})",
                               model.states[static_cast<std::size_t>(i)], cert.bounds(i), level));
+  if (model.output_slack) cert.bounds += model.output_slack(cert.bounds);
   cert.valid = true;
   return cert;
 }

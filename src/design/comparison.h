@@ -47,6 +47,14 @@ struct SampledModel {
   // piece of path (the curvature) is cut finely: each piece's own center
   // then carries the coupling exactly, instead of as a worst-case radius.
   std::vector<int> cuts;
+  // Where a law acts on a nonlinear function of the state and the model's
+  // state is its linearization, the difference is a state-dependent error of
+  // the law's measurement: its effect on the next state is in the remainder,
+  // its share of the feedback (force, torque) here, and its share of the
+  // law's variable in the reported bounds; both functions of the bound on
+  // |e| (empty: none).
+  std::function<Eigen::Vector2d(const Eigen::VectorXd& e_bound)> feedback_slack;
+  std::function<Eigen::VectorXd(const Eigen::VectorXd& e_bound)> output_slack;
   // Nested saturations that must stay inactive: (state index, level).
   std::vector<std::pair<int, double>> limits;
 };

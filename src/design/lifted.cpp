@@ -131,6 +131,25 @@ LawCertificate lifted_box(const SampledModel& model, const std::vector<Interval>
     return fail("the absorbing set is not invariant (M b + c(b) <= b fails)");
   cert.absorbing = b;
   cert.bounds = all;
+  // The feedback terms on the set, with the center's signed powers (a row
+  // of gains over correlated errors is far below the sum of its parts):
+  // k e_k+i = k A_c^i e_k + sum_j k A_c^j (E n + D e + w), the largest over
+  // i = 0..N. The measurement errors of the sample itself are added.
+  const Eigen::VectorXd d = A_r * all + model.remainder(all);
+  auto feedback = [&](const Eigen::RowVectorXd& k, const Eigen::RowVectorXd& k_noise) {
+    if (k.size() != n) return 0.0;
+    Eigen::RowVectorXd kP = k;
+    double sum = 0, worst = 0;
+    for (int i = 0; i <= N; ++i) {
+      worst = std::max(worst, kP.cwiseAbs().dot(b) + sum);
+      if (model.noise.size()) sum += (kP * E_c).cwiseAbs().dot(model.noise) + kP.cwiseAbs() * E_r * model.noise;
+      sum += kP.cwiseAbs().dot(d);
+      kP = kP * A_c;
+    }
+    return worst + (k_noise.size() ? k_noise.cwiseAbs().dot(model.noise) : 0.0);
+  };
+  cert.force_share = model.force_sat > 0 ? feedback(model.force_row, model.force_noise) / model.force_sat : 0.0;
+  cert.torque_share = model.torque_sat > 0 ? feedback(model.torque_row, model.torque_noise) / model.torque_sat : 0.0;
   cert.valid = true;
   return cert;
 }
@@ -146,6 +165,7 @@ LawCertificate certify_lifted(const SampledModel& model, int periods, int subdiv
   for (std::size_t i = 0; i < np; ++i) boxes *= static_cast<std::size_t>(pieces[i]);
   std::vector<Interval> sub(np);
   LawCertificate out;
+  double force = 0, torque = 0;  // the feedback's largest shares of their levels
   for (std::size_t k = 0; k < boxes; ++k) {
     std::size_t code = k;
     for (std::size_t i = 0; i < np; ++i) {
@@ -167,6 +187,8 @@ LawCertificate certify_lifted(const SampledModel& model, int periods, int subdiv
     }
     // The union: every bound the largest of any sub-box; M, c, rho of the
     // sub-box with the largest rho (reported).
+    force = std::max(force, c.force_share);
+    torque = std::max(torque, c.torque_share);
     if (k == 0) {
       out = c;
     } else {
@@ -178,14 +200,14 @@ LawCertificate certify_lifted(const SampledModel& model, int periods, int subdiv
   out.subdivisions = S;
   out.cuts = pieces;
   const Eigen::VectorXd& all = out.bounds;
-  auto share = [&](const Eigen::RowVectorXd& row, const Eigen::RowVectorXd& noise_row, double level) {
-    if (level <= 0) return 0.0;
-    double total = row.cwiseAbs().dot(all);
-    if (noise_row.size() > 0) total += noise_row.cwiseAbs().dot(model.noise);
-    return total / level;
-  };
-  out.force_share = share(model.force_row, model.force_noise, model.force_sat);
-  out.torque_share = share(model.torque_row, model.torque_noise, model.torque_sat);
+  // Each sub-box's feedback share (lifted_box), the largest.
+  out.force_share = force;
+  out.torque_share = torque;
+  if (model.feedback_slack) {
+    const Eigen::Vector2d extra = model.feedback_slack(all);
+    if (model.force_sat > 0) out.force_share += extra(0) / model.force_sat;
+    if (model.torque_sat > 0) out.torque_share += extra(1) / model.torque_sat;
+  }
   if (out.force_share > 1 || out.torque_share > 1) {
     out.valid = false;
     out.reason = fmt::format("saturation may be active on the absorbing set (force {:.2f}, torque {:.2f} of the level)",
@@ -199,6 +221,7 @@ LawCertificate certify_lifted(const SampledModel& model, int periods, int subdiv
                                model.states[static_cast<std::size_t>(i)], out.bounds(i), level);
       return out;
     }
+  if (model.output_slack) out.bounds += model.output_slack(out.bounds);
   return out;
 }
 

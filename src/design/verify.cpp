@@ -282,34 +282,43 @@ RunResult run_path_following(const control::Gains& g, const UncertaintyBox& box,
   law.set_nominal_speed(d.speed);
   const vehicle::Integrator plant(d.plant);
 
-  // Initial condition: the target at kStartArc; s1, y1 place the vehicle in
-  // its frame, psi turns the heading (v = 0, so the course is the heading),
-  // du sets u, dr sets r (rate_for). Sway starts at 0 (not an error state).
-  // The law's internals (the held force and the last beta' it keeps for
-  // beta'') start as in a fresh PathFollower: zero, no estimate yet.
+  // Initial condition in the certificate's coordinates (path_following_model),
+  // which are taken from the arc's steady turn: its sway v_eq = -(m_ur /
+  // -Y_uv) c u_d (the plant's coefficients) and heading psi_F - atan(v_eq /
+  // u_d). The target at kStartArc; s1, y1 place the vehicle in its frame; v
+  // is the sway less v_eq; psi (= heading error + v / V, V the box's center
+  // speed) turns the heading; du sets u; dr (= (1 - q_r) (r - c u_d) - q_v v,
+  // the model's q) sets r; beta_step (the law's linearized beta' less the one
+  // it kept) sets the kept beta', with the force it held then the
+  // feedforward of the start (u' = 0).
+  const double q_r = model.m_ur() / model.m_v(), q_v = -model.Y_uv / model.m_v();
+  const double c0 = path.curvature(kStartArc);
+  const double v_eq = -d.plant.m_ur() / -d.plant.Y_uv * c0 * d.speed;
   vehicle::State x;
+  double kept_beta_rate = 0;
   {
     const Vec2 P = path.position(kStartArc), T = path.tangent(kStartArc), N(-T.y(), T.x());
     const Vec2 p = P + initial(d, cert, "s1") * T + initial(d, cert, "y1") * N;
+    const double dv = initial(d, cert, "v");
+    const double rt = (initial(d, cert, "dr") + q_v * dv) / (1 - q_r);
     x.x = p.x();
     x.y = p.y();
-    x.psi = path.heading(kStartArc) + initial(d, cert, "psi");
+    x.v = v_eq + dv;
+    x.psi = path.heading(kStartArc) + initial(d, cert, "psi") - dv / box.speed.mid() - std::atan(v_eq / d.speed);
     x.u = d.speed + initial(d, cert, "du");
-    x.r = rate_for(initial(d, cert, "dr"), path.curvature(kStartArc), d.speed, model);
+    x.r = rt + c0 * d.speed;
+    kept_beta_rate = -q_r * x.r - q_v * x.v - initial(d, cert, "beta_step");
   }
+  law.resume(vehicle::d_u(model, x.u, x.v), kept_beta_rate);
 
   RunResult r;
-  double last_force = 0;  // the law's own record of the held force (for beta')
-  BetaEstimate estimate;
+  double last_force = vehicle::d_u(model, x.u, x.v);  // the law's own record of the held force (for beta')
   const std::uint64_t periods = period_count(o.duration, h);
   for (std::uint64_t k = 0; k < periods; ++k) {
     const double t = double(k) * h;
     const bool at_end = law.target_at_end();
-    // The true errors the law is about to measure, and its model's beta'.
-    double model_beta_rate = 0;
-    const control::PathErrors e =
-        control::path_errors(model, path, x, law.target_s(), at_end ? 0.0 : d.speed, last_force, &model_beta_rate);
-    const double beta_ddot_hat = estimate.next(model_beta_rate, h);
+    // The true errors the law is about to measure.
+    const control::PathErrors e = control::path_errors(model, path, x, law.target_s(), at_end ? 0.0 : d.speed, last_force);
     const double alt = (k & 1) ? -1.0 : 1.0;
     control::PathErrors n;
     n.s1 = adversarial(d, kS1, mb.s1, e.s1, alt);
@@ -326,13 +335,12 @@ RunResult run_path_following(const control::Gains& g, const UncertaintyBox& box,
       r.see(2, te.y1);
       r.see(3, te.psi);
       r.see(4, te.dr);
+      r.see(5, x.v - v_eq);
     }
     ++r.periods;
     r.saturated += c.saturated;
-    const double b0 = plant_beta_rate(d.plant, x, c.input);
     x = plant.advance(x, c.input, h);
     if (r.diverged(x)) break;
-    r.see_slip(b0, plant_beta_rate(d.plant, x, c.input), h, beta_ddot_hat);
   }
   return r;
 }
@@ -625,7 +633,7 @@ RunResult run_gathering(const control::Gains& g, const UncertaintyBox& box, cons
 
 std::vector<std::string> reported_states(Law law) {
   switch (law) {
-    case Law::path_following: return {"s1", "du", "y1", "psi", "dr"};
+    case Law::path_following: return {"s1", "du", "y1", "psi", "dr", "v"};
     case Law::formation: return {"ds", "dtheta"};
     case Law::avoidance: return {"s1", "du", "ds", "y1", "psi", "dr"};
     case Law::gathering: return {};
@@ -662,10 +670,13 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
     rep.variables.push_back({n, 0.0, cert.bound(n)});
   }
   if (law == Law::gathering) rep.variables.push_back({"periods", 0.0, double(cert.periods)});
-  rep.assumptions.push_back({"beta_rate", 0.0, box.side_slip_rate});
-  rep.assumptions.push_back({"beta_acceleration", 0.0, box.side_slip_acceleration});
-  if (law == Law::path_following || law == Law::avoidance)
-    rep.assumptions.push_back({"beta_estimate_error", 0.0, box.side_slip_estimate_error});
+  // Path following has the sway in its state: it assumes nothing about the side-slip.
+  if (law != Law::path_following) {
+    rep.assumptions.push_back({"beta_rate", 0.0, box.side_slip_rate});
+    rep.assumptions.push_back({"beta_acceleration", 0.0, box.side_slip_acceleration});
+    if (law == Law::avoidance)
+      rep.assumptions.push_back({"beta_estimate_error", 0.0, box.side_slip_estimate_error});
+  }
   // The largest value over the runs, the run it came from, the runs above the bound.
   auto gather = [](VariableReport& v, double value, int run) {
     if (v.worst_run < 0 || value > v.observed) {

@@ -68,9 +68,25 @@ TEST(DesignCli, VerifyPathFollowingFindsNoErrorAboveItsBound) {
   ASSERT_EQ(j["laws"].size(), 1u);
   EXPECT_TRUE(j["laws"][0]["bounds_hold"].get<bool>()) << r.out;
   EXPECT_EQ(j["laws"][0]["exceedances"].get<int>(), 0) << r.out;
-  // The side-slip assumption is measured too; the exit code says whether it held.
-  EXPECT_EQ(r.code, j["laws"][0]["assumptions_hold"].get<bool>() ? 0 : 1) << r.out << r.err;
+  // The sway is a state of the certificate: it assumes nothing about the
+  // side-slip, so the runs pass outright.
+  EXPECT_TRUE(j["laws"][0]["assumptions_hold"].get<bool>()) << r.out;
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
   for (const auto& v : j["laws"][0]["variables"]) EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>());
+}
+
+// The set is invariant: from its edge the errors stay inside the bounds at
+// every sample, not only in steady state.
+TEST(DesignCli, VerifyPathFollowingHoldsFromTheEdgeOfTheSet) {
+  const auto r = run_shoal("design verify " + kShipped + " --law path_following --runs 100 --settle 0 --json");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["laws"][0]["variables"].size(), 6u);  // s1 du y1 psi dr v
+  for (const auto& v : j["laws"][0]["variables"]) {
+    EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>()) << v["name"];
+    // Started on the edge: the largest error is a sizeable part of its bound.
+    EXPECT_GT(v["observed"].get<double>(), 0.3 * v["certified"].get<double>()) << v["name"];
+  }
 }
 
 }  // namespace

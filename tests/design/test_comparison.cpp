@@ -139,6 +139,25 @@ TEST(Design, DestabilizingPathFollowingGainsAreRejected) {
   EXPECT_GE(c.rho, 1.0);
 }
 
+// A stored T that does not fit the model (an empty certificate of a law
+// that was never certified, or an edited file) is refused with a reason,
+// not used: it once crashed `shoal design check`.
+TEST(Design, StoredBasisOfTheWrongSizeIsRefused) {
+  const control::Gains g = control::load_gains(SHOAL_SOURCE_DIR "/models/gains/hand_tuned.yaml");
+  const UncertaintyBox box = load_uncertainty(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv.yaml", paper_auv());
+  const SampledModel m = path_following_model(g, box);
+  const auto n = static_cast<Eigen::Index>(m.states.size());
+  for (const auto& [T, blocks] : std::vector<std::pair<Eigen::MatrixXd, std::vector<int>>>{
+           {Eigen::MatrixXd(0, 0), {}},
+           {Eigen::MatrixXd::Identity(n - 1, n - 1), std::vector<int>(static_cast<std::size_t>(n - 1), 1)},
+           {Eigen::MatrixXd::Identity(n, n), {1, 1}},
+           {Eigen::MatrixXd::Zero(n, n), std::vector<int>(static_cast<std::size_t>(n), 1)}}) {
+    const LawCertificate c = certify_with(m, T, blocks);
+    EXPECT_FALSE(c.valid);
+    EXPECT_NE(c.reason.find("T is"), std::string::npos) << c.reason;
+  }
+}
+
 TEST(Design, UncertaintyFileErrorsNameTheKey) {
   const vehicle::Params p = paper_auv();
   const std::string good = control::read_text_file(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv.yaml", "x");
@@ -170,9 +189,10 @@ TEST(Design, UncertaintyFileErrorsNameTheKey) {
 namespace shoal::design {
 namespace {
 
-// The shipped path-following certificate (one period, its stored T):
-// shrinking the box about its center never enlarges a bound, and the
-// recomputation from the file gives the stored bounds.
+// The shipped path-following certificate (its stored form: one period with
+// its T, or lifted over its periods): shrinking the box about its center
+// never enlarges a bound, and the recomputation from the file gives the
+// stored bounds.
 TEST(Design, ShippedCertificateBoundsShrinkWithTheBox) {
   const std::string file = SHOAL_SOURCE_DIR "/models/gains/synthesized_reduced.yaml";
   const control::Gains g = control::load_gains(file);
@@ -183,11 +203,14 @@ TEST(Design, ShippedCertificateBoundsShrinkWithTheBox) {
   ASSERT_TRUE(stored.valid);
   const UncertaintyBox box =
       load_uncertainty(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv_reduced.yaml", paper_auv());
-  const LawCertificate full = certify_with(path_following_model(g, box), stored.T, stored.blocks);
+  auto redo = [&](const SampledModel& m) {
+    return stored.lift > 1 ? certify_lifted(m, stored.lift, stored.subdivisions) : certify_with(m, stored.T, stored.blocks);
+  };
+  const LawCertificate full = redo(path_following_model(g, box));
   ASSERT_TRUE(full.valid) << full.reason;
   for (Eigen::Index i = 0; i < full.bounds.size(); ++i) EXPECT_NEAR(full.bounds(i), stored.bounds(i), 1e-6 * stored.bounds(i));
   for (double f : {0.75, 0.5, 0.25, 0.0}) {
-    const LawCertificate c = certify_with(path_following_model(g, box.scaled(f)), stored.T, stored.blocks);
+    const LawCertificate c = redo(path_following_model(g, box.scaled(f)));
     ASSERT_TRUE(c.valid) << f << ": " << c.reason;
     EXPECT_LE(c.rho, full.rho + 1e-12) << f;
     for (Eigen::Index i = 0; i < c.bounds.size(); ++i)

@@ -49,14 +49,14 @@ LawCertificate hand_made(Law law, const std::vector<std::string>& states, const 
   return c;
 }
 
-const std::vector<std::string> kPathStates = {"s1", "du", "y1", "psi", "dr"};
+const std::vector<std::string> kPathStates = {"s1", "du", "y1", "psi", "dr", "v", "beta_step"};
 const std::vector<std::string> kFormationStates = {"ds", "dV", "dtheta", "dpsi", "r", "F", "G", "z_s", "z_theta"};
 const std::vector<std::string> kAvoidanceStates = {"s1", "du", "ds", "y1", "psi", "dr"};
 const std::vector<std::string> kGatheringStates = {"du", "chi", "r"};
 
 // Initial errors on the edge of the hand-made absorbing sets (the formation's
 // F, G, z_s, z_theta are controller internals: verify starts them at zero).
-const std::vector<double> kPathStart = {2, 0.2, 2, 0.1, 0.01};
+const std::vector<double> kPathStart = {2, 0.2, 2, 0.1, 0.01, 0.05, 0.002};
 const std::vector<double> kFormationStart = {1, 0.1, 0.05, 0.05, 0.01, 10, 10, 0.1, 0.1};
 const std::vector<double> kAvoidanceStart = {1, 0.1, 1, 1, 0.05, 0.01};
 const std::vector<double> kGatheringStart = {0.05, 0.05, 0.01};
@@ -70,7 +70,7 @@ std::vector<LawCertificate> certificates(double scale, int periods) {
     return b;
   };
   return {
-      hand_made(Law::path_following, kPathStates, kPathStart, times({1, 0.1, 1.5, 0.05, 0.01})),
+      hand_made(Law::path_following, kPathStates, kPathStart, times({1, 0.1, 1.5, 0.05, 0.01, 0.1, 0.05})),
       hand_made(Law::formation, kFormationStates, kFormationStart,
                 times({1.5, 1, 0.15, 1, 1, 1e3, 1e3, 1, 1})),
       hand_made(Law::avoidance, kAvoidanceStates, kAvoidanceStart, times({1, 0.1, 1, 0.5, 0.02, 0.01})),
@@ -194,14 +194,17 @@ TEST(Verify, GenerousBoundsPass) {
     EXPECT_EQ(r.runs, o.runs);
     for (const VariableReport& v : r.variables) EXPECT_GT(v.observed, 0) << v.name;
     // The side-slip assumptions are measured (not part of the exceedances):
-    // beta' and beta'' for every law, the feedforward's beta'' error for the
-    // path-following laws.
-    const bool pf_law = cert.law == Law::path_following || cert.law == Law::avoidance;
-    ASSERT_EQ(r.assumptions.size(), pf_law ? 3u : 2u);
-    EXPECT_EQ(r.assumptions[0].name, "beta_rate");
-    EXPECT_EQ(r.assumptions[0].certified, box.side_slip_rate);
-    EXPECT_EQ(r.assumptions[1].name, "beta_acceleration");
-    if (pf_law) {
+    // beta' and beta'' for the laws that assume them, the feedforward's
+    // beta'' error for avoidance; path following has the sway in its state
+    // and assumes nothing.
+    const std::size_t expected = cert.law == Law::path_following ? 0u : cert.law == Law::avoidance ? 3u : 2u;
+    ASSERT_EQ(r.assumptions.size(), expected);
+    if (expected > 0) {
+      EXPECT_EQ(r.assumptions[0].name, "beta_rate");
+      EXPECT_EQ(r.assumptions[0].certified, box.side_slip_rate);
+      EXPECT_EQ(r.assumptions[1].name, "beta_acceleration");
+    }
+    if (expected == 3) {
       EXPECT_EQ(r.assumptions[2].name, "beta_estimate_error");
     }
     for (const VariableReport& v : r.assumptions) {
@@ -254,8 +257,8 @@ TEST(Verify, RefusesAMismatchedCertificate) {
   // A certificate for another law.
   EXPECT_THROW(verify(Law::formation, hand_tuned(), box, certs[0], o), std::invalid_argument);
   // A state the law reports is missing.
-  const LawCertificate no_y1 = hand_made(Law::path_following, {"s1", "du", "q", "psi", "dr"}, kPathStart,
-                                         {1, 1, 1, 1, 1});
+  const LawCertificate no_y1 = hand_made(Law::path_following, {"s1", "du", "q", "psi", "dr", "v", "beta_step"},
+                                         kPathStart, {1, 1, 1, 1, 1, 1, 1});
   EXPECT_THROW(verify(Law::path_following, hand_tuned(), box, no_y1, o), std::invalid_argument);
   // No steady state to look at.
   VerifyOptions late = o;
@@ -270,7 +273,7 @@ TEST(Verify, RefusesAMismatchedCertificate) {
   const VerifyReport r = verify(Law::path_following, hand_tuned(), box, certs[0], zero);
   EXPECT_EQ(r.runs, 0);
   EXPECT_EQ(r.exceedances, 0);
-  EXPECT_EQ(r.variables.size(), kPathStates.size());
+  EXPECT_EQ(r.variables.size(), kPathStates.size() - 1);  // beta_step is the law's internal: not reported
 }
 
 }  // namespace
