@@ -69,7 +69,12 @@ fleet:
     role: follower
     leader: AUV1
 
-gains: models/gains/hand_tuned.yaml   # hand-tuned, not certified (docs/control.md)
+# Written by `shoal design synth --search path_following` (docs/design.md):
+# the path-following gains are certified, on the reduced box
+# models/uncertainty/paper_auv_reduced.yaml (narrower than this mission:
+# a tenth of its measurement errors, curvature to 0.006 1/m); formation
+# keeping's, k6 and gathering's are the hand-tuned ones and not certified.
+gains: models/gains/mission.yaml
 
 sensors:
   # Chosen: a forward-looking sonar of 60 m range and +-60 degrees, 0.5 m

@@ -105,6 +105,7 @@ set(SHOAL_BUILTIN_FILES
   scenarios/blocked_lane.yaml
   models/vehicles/paper_auv.yaml
   models/gains/hand_tuned.yaml
+  models/gains/mission.yaml
   models/des/leader_plant.yaml
   models/des/leader_spec.yaml
   models/des/follower_plant.yaml

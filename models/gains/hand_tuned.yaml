@@ -44,3 +44,8 @@ gathering:
   handover_ds: 1.5     # m
   handover_dtheta: 0.15  # rad
   lookahead: 12        # m, line-of-sight distance onto the approach line
+  # gathering's own speed and course loops (before: path following's k2, k4, k5,
+  # the hand-tuned values below)
+  speed_feedback: -1460     # N per m/s
+  course_feedback: -677     # N m per rad
+  rate_feedback: -2707      # N m per rad/s

@@ -31,7 +31,7 @@ struct DesignOptions {
   std::string vehicle = std::string(SHOAL_SOURCE_DIR) + "/models/vehicles/paper_auv.yaml";
   std::string uncertainty = std::string(SHOAL_SOURCE_DIR) + "/models/uncertainty/paper_auv.yaml";
   std::string start = std::string(SHOAL_SOURCE_DIR) + "/models/gains/hand_tuned.yaml";
-  std::string gains, out, law = "all";
+  std::string gains, out, law = "all", search = "all";
   int evaluations = 400, runs = 200;
   std::uint64_t seed = 1;
   double duration = 300, settle = 150;
@@ -75,6 +75,7 @@ void synth_command(const DesignOptions& o) {
   const control::Gains start = control::load_gains(o.start);
   ds::SynthesisOptions so;
   so.evaluations = o.evaluations;
+  so.path_following_only = o.search == "path_following";
   ds::SynthesisResult r = ds::synthesize(start, box, so);
   // The certificate names its vehicle and box relative to the gains file, so
   // the three move together (the shipped ones live under models/).
@@ -240,6 +241,8 @@ void add_design_commands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   s->add_option("--out", o.out, "gains file to write")->required();
   s->add_option("--evaluations", o.evaluations, "certificate evaluations per law")->check(CLI::Range(10, 100000));
+  s->add_option("--search", o.search, "the laws whose gains are searched (the others keep the start file's)")
+      ->check(CLI::IsMember({"all", "path_following"}));
   s->callback([] { synth_command(o); });
   CLI::App* c = d->add_subcommand("check", "recompute a gains file's certificate (or certify it from scratch)");
   common(c);

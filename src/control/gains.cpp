@@ -70,6 +70,10 @@ Gains parse_gains(const std::string& text, const std::string& path) {
     k.handover_ds = a.number("handover_ds", 0, 100);
     k.handover_dtheta = a.number("handover_dtheta", 0, 3.2);
     k.lookahead = a.number("lookahead", 0.1, 1000);
+    // Feedback that opposes the error: negative, as in path following.
+    k.speed_feedback = a.number("speed_feedback", -1e6, 0);
+    k.course_feedback = a.number("course_feedback", -1e6, 0);
+    k.rate_feedback = a.number("rate_feedback", -1e6, 0);
     a.done();
   }
   r.done();

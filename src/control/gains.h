@@ -48,6 +48,14 @@ struct GatheringParams {
   double handover_ds = 1.5;     // |s - s*| below this (m) ...
   double handover_dtheta = 0.15;  // ... and |theta - theta*| below this (rad)
   double lookahead = 12.0;      // m, line-of-sight distance along the approach
+  // The speed and course loops of gathering, F = speed_feedback (u - u_cmd),
+  // G = course_feedback (chi - chi_cmd) + rate_feedback r: their own gains,
+  // not path following's. They work far from the small-error region the
+  // path-following gains are designed (and certified) for, where a torque
+  // gain that suits a 0.01 rad error saturates at 1 rad.
+  double speed_feedback = 0;    // N per m/s
+  double course_feedback = 0;   // N m per rad
+  double rate_feedback = 0;     // N m per rad/s
 };
 
 struct Gains {

@@ -8,7 +8,7 @@
 namespace shoal::control {
 
 Gatherer::Gatherer(const vehicle::Params& follower, const Gains& gains, Slot slot)
-    : params_(&follower), k_(gains.path_following), g_(gains.gathering), sat_(gains.saturation), h_(gains.h),
+    : params_(&follower), g_(gains.gathering), sat_(gains.saturation), h_(gains.h),
       slot_(slot) {}
 
 Command Gatherer::update(const vehicle::State& leader, const vehicle::State& f, double leader_speed,
@@ -71,8 +71,8 @@ Command Gatherer::update(const vehicle::State& leader, const vehicle::State& f, 
   speed_cmd = std::max(floor, speed_cmd * slow);
 
   const double course = f.psi + side_slip(f.u, f.v);
-  const double fs_raw = k_.k2 * (f.u - speed_cmd);
-  const double gs_raw = k_.k4 * wrap_angle(course - course_cmd) + k_.k5 * f.r;
+  const double fs_raw = g_.speed_feedback * (f.u - speed_cmd);
+  const double gs_raw = g_.course_feedback * wrap_angle(course - course_cmd) + g_.rate_feedback * f.r;
   const Command cmd = saturated_command(*params_, f, fs_raw, gs_raw, sat_, h_);
 
   const RelativePose rp = relative_pose(leader, f);

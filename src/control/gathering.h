@@ -11,8 +11,9 @@
 // If it starts on the wrong side it first drops back behind the leader on
 // its own side, then crosses behind it. Ahead of a slot at rest, it turns
 // back and comes in from behind.
-// Heading and speed use the path-following feedback gains (k2, k4, k5) with
-// the same feedforward (d_u, d_r) and saturation.
+// Heading and speed have gains of their own (gathering.speed_feedback,
+// course_feedback, rate_feedback) with path following's feedforward (d_u,
+// d_r) and saturation.
 #include "control/formation.h"
 #include "control/gains.h"
 #include "control/path_following.h"
@@ -41,7 +42,6 @@ class Gatherer {
 
  private:
   const vehicle::Params* params_;
-  PathFollowingGains k_;
   GatheringParams g_;
   Saturation sat_;
   double h_;

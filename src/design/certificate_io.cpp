@@ -68,7 +68,10 @@ void emit_gains(YAML::Emitter& out, const control::Gains& g) {
   out << YAML::Key << "gathering" << YAML::Value << YAML::BeginMap;
   for (const auto& [k, v] : {std::pair{"speed_gain", a.speed_gain}, {"max_extra_speed", a.max_extra_speed},
                              {"handover_ds", a.handover_ds}, {"handover_dtheta", a.handover_dtheta},
-                             {"lookahead", a.lookahead}})
+                             {"lookahead", a.lookahead},
+                             {"speed_feedback", a.speed_feedback},
+                             {"course_feedback", a.course_feedback},
+                             {"rate_feedback", a.rate_feedback}})
     out << YAML::Key << k << YAML::Value << v;
   out << YAML::EndMap;
 }

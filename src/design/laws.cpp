@@ -426,7 +426,8 @@ struct CommandRates {
 };
 
 // The inner loops of gathering: speed (du = u - u_cmd) under F = k2 du and
-// course (chi = course - course_cmd, r) under G = k4 chi + k5 r. Their
+// course (chi = course - course_cmd, r) under G = k4 chi + k5 r, with
+// gathering's gains (speed_feedback, course_feedback, rate_feedback). Their
 // commands move at the samples, by at most h times `rates` (in w).
 SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox& box,
                                    std::shared_ptr<const CommandRates> rates) {
@@ -439,7 +440,10 @@ SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox
   m.params = {t.a_u_model(u_top, g.h), t.a_r_model(u_top, g.h)};
   m.nominal = {1 / box.nominal.m_u(), 1 / box.nominal.m_r()};
   const double h = g.h;
-  const control::PathFollowingGains k = g.path_following;
+  // Gathering's own loop gains, named as path following's.
+  struct {
+    double k2, k4, k5;
+  } const k{g.gathering.speed_feedback, g.gathering.course_feedback, g.gathering.rate_feedback};
   m.step = [h, k](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
     const double a_u = p[0], a_r = p[1];
     A = Eigen::MatrixXd::Zero(3, 3);

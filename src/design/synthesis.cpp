@@ -117,7 +117,7 @@ SynthesisResult synthesize(const control::Gains& start, const UncertaintyBox& bo
   for (double v : x) r.path_poles.push_back(-std::exp(v));
   const LawCertificate pf = certify(path_following_model(r.gains, box));
 
-  if (pf.valid) {
+  if (pf.valid && !opt.path_following_only) {
     // Formation: x = (log k1..k4, b_s, b_theta).
     auto f_gains = [&](const std::vector<double>& v) {
       control::Gains g = r.gains;

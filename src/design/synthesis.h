@@ -8,8 +8,8 @@
 // Path following is searched through its closed-loop poles (surge: two,
 // yaw: three, real, from the nominal linearization), which keeps the search
 // on stabilizing gains; formation keeping through k1..k4 and the observer
-// memories b_s, b_theta; avoidance through k6. Gathering has no gains of
-// its own (it reuses k2, k4, k5) and is certified with what the others give.
+// memories b_s, b_theta; avoidance through k6. Gathering's loop gains are
+// kept from the start file (not searched) and certified as they are.
 #include <vector>
 
 #include "control/gains.h"
@@ -21,6 +21,9 @@ namespace shoal::design {
 struct SynthesisOptions {
   int evaluations = 400;  // per law
   double margin = 0.02;   // rho(M) <= 1 - margin
+  // Search only the path-following gains; formation keeping's and k6 are
+  // kept from the start file (and certified, or not, as they are).
+  bool path_following_only = false;
 };
 
 struct SynthesisResult {

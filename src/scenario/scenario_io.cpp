@@ -819,7 +819,8 @@ std::vector<std::string> differences(const Scenario& a, const Scenario& b) {
                       fg.a_theta == fh.a_theta && fg.b_s == fh.b_s && fg.b_theta == fh.b_theta &&
                       ag.speed_gain == ah.speed_gain && ag.max_extra_speed == ah.max_extra_speed &&
                       ag.handover_ds == ah.handover_ds && ag.handover_dtheta == ah.handover_dtheta &&
-                      ag.lookahead == ah.lookahead;
+                      ag.lookahead == ah.lookahead && ag.speed_feedback == ah.speed_feedback &&
+                      ag.course_feedback == ah.course_feedback && ag.rate_feedback == ah.rate_feedback;
     if (!same) d.push_back("gains (values)");
   }
   cmp("sensors.sonar.range", a.sensors.sonar.range, b.sensors.sonar.range);

@@ -15,7 +15,8 @@ namespace {
 using shoal::test::run_shoal;
 
 const std::string kRoot = SHOAL_SOURCE_DIR;
-const std::string kShipped = kRoot + "/models/gains/synthesized_reduced.yaml";
+// The gains `shoal run` uses (scenarios/*.yaml name this file).
+const std::string kShipped = kRoot + "/models/gains/mission.yaml";
 
 TEST(DesignCli, ShippedPathFollowingCertificateRechecks) {
   const auto r = run_shoal("design check " + kShipped + " --json");

@@ -9,6 +9,7 @@
 #include "guidance/detour.h"
 #include "control/gains.h"
 #include "control/gathering.h"
+#include "control/key_reader.h"
 #include "control/saturation.h"
 #include "guidance/path.h"
 #include "sim/follow.h"
@@ -686,6 +687,53 @@ TEST(AvoidanceInFormation, BehindALeaderThatStopsItNeverGoesAstern) {
   EXPECT_GT(r.min_u, -1e-6);
   EXPECT_LT(r.max_ahead, 0.0);
   std::printf("detour behind a leader that stops: min speed %.3f m/s\n", r.min_u);
+}
+
+}  // namespace
+}  // namespace shoal
+
+namespace shoal {
+namespace {
+
+// Gathering's speed and course loops have gains of their own: path
+// following's k2, k4, k5 (certified for small errors) do not reach it, and
+// its own do.
+TEST(Gathering, UsesItsOwnLoopGains) {
+  Fixture f;
+  vehicle::State leader, follower;
+  leader.x = 100, leader.u = 1.5;
+  follower.x = 40, follower.y = 30, follower.psi = 0.6, follower.u = 1.2, follower.r = 0.05;
+  auto command = [&](const control::Gains& g) {
+    control::Gatherer gatherer(f.params, g, control::Slot::left());
+    return gatherer.update(leader, follower, 1.5).input;
+  };
+  const vehicle::Input base = command(f.gains);
+  control::Gains other_pf = f.gains;
+  other_pf.path_following.k2 *= 3, other_pf.path_following.k4 *= 9, other_pf.path_following.k5 *= 3;
+  EXPECT_EQ(command(other_pf).F, base.F);
+  EXPECT_EQ(command(other_pf).G, base.G);
+  control::Gains other_own = f.gains;
+  other_own.gathering.course_feedback *= 0.01;  // (the base command is saturated)
+  other_own.gathering.speed_feedback *= 0.01;
+  EXPECT_NE(command(other_own).G, base.G);
+  EXPECT_NE(command(other_own).F, base.F);
+}
+
+// They are required keys: a gains file without one is one error naming it.
+TEST(Gathering, LoopGainsAreRequiredKeys) {
+  const std::string file = std::string(SHOAL_SOURCE_DIR) + "/models/gains/hand_tuned.yaml";
+  for (const std::string key : {"speed_feedback", "course_feedback", "rate_feedback"}) {
+    std::string text = control::read_text_file(file, "gains");
+    const auto at = text.find("\n  " + key + ":");
+    ASSERT_NE(at, std::string::npos) << key;
+    text.erase(at, text.find('\n', at + 1) - at);
+    try {
+      control::parse_gains(text, "g.yaml");
+      ADD_FAILURE() << "expected an error for " << key;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("gathering." + key), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

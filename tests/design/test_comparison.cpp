@@ -194,7 +194,7 @@ namespace {
 // never enlarges a bound, and the recomputation from the file gives the
 // stored bounds.
 TEST(Design, ShippedCertificateBoundsShrinkWithTheBox) {
-  const std::string file = SHOAL_SOURCE_DIR "/models/gains/synthesized_reduced.yaml";
+  const std::string file = SHOAL_SOURCE_DIR "/models/gains/mission.yaml";
   const control::Gains g = control::load_gains(file);
   const auto cert = parse_certificate(control::read_text_file(file, "gains"), file);
   ASSERT_TRUE(cert.has_value());

@@ -24,7 +24,7 @@ std::string src(const std::string& p) { return std::string(SHOAL_SOURCE_DIR) + "
 
 MissionSetup small_mission() {
   MissionSetup s;
-  s.gains = control::load_gains(src("models/gains/hand_tuned.yaml"));
+  s.gains = control::load_gains(src("models/gains/mission.yaml"));  // the gains shoal run uses
   s.survey.polygon = {{0, 0}, {400, 0}, {400, 160}, {0, 160}};
   s.survey.heading = 0;
   s.survey.spacing = 40;

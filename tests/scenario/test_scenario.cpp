@@ -275,7 +275,7 @@ TEST(Scenario, WriteThenParseIsExact) {
   // Referenced files are echoed as given.
   const std::string echo = write_scenario(load_scenario(kRoot + "/scenarios/paper_sec4.yaml"));
   EXPECT_NE(echo.find("vehicle: models/vehicles/paper_auv.yaml"), std::string::npos);
-  EXPECT_NE(echo.find("gains: models/gains/hand_tuned.yaml"), std::string::npos);
+  EXPECT_NE(echo.find("gains: models/gains/mission.yaml"), std::string::npos);
   EXPECT_NE(echo.find("follower_spec: models/des/follower_spec.yaml"), std::string::npos);
   EXPECT_NE(echo.find("lane_heading_deg: 0\n"), std::string::npos);
   EXPECT_NE(echo.find("half_fov_deg: 60,"), std::string::npos);
@@ -322,7 +322,7 @@ TEST(Scenario, DefaultLoadsFromAnyFolderWithoutTheSourceTree) {
     const Scenario d = default_scenario();
     EXPECT_EQ(d.source, "built-in:scenarios/paper_sec4.yaml");
     EXPECT_EQ(differences(d, from_tree), std::vector<std::string>{});
-    EXPECT_EQ(d.gains.source, "built-in:models/gains/hand_tuned.yaml");
+    EXPECT_EQ(d.gains.source, "built-in:models/gains/mission.yaml");
     EXPECT_EQ(d.fleet[0].params.source, "built-in:models/vehicles/paper_auv.yaml");
     EXPECT_EQ(d.supervisors.follower_spec.model.source(), "built-in:models/des/follower_spec.yaml");
 
@@ -332,7 +332,7 @@ TEST(Scenario, DefaultLoadsFromAnyFolderWithoutTheSourceTree) {
       const fs::path copy = tmp / f;
       std::ofstream(copy) << slurp(kRoot + "/scenarios/" + f);
       const Scenario s = load_scenario(f, ResourceResolver({}, true));
-      EXPECT_EQ(s.gains.source, "built-in:models/gains/hand_tuned.yaml") << f;
+      EXPECT_EQ(s.gains.source, "built-in:models/gains/mission.yaml") << f;
       EXPECT_EQ(differences(s, load_scenario(kRoot + "/scenarios/" + f)), std::vector<std::string>{}) << f;
     }
     // Without built-in copies and roots nothing is found: the message says where it looked.
@@ -353,15 +353,15 @@ TEST(Scenario, ReferencesResolveFromTheScenarioFolderFirst) {
   const fs::path tmp = fs::temp_directory_path() / ("shoal_scenario_local_" + std::to_string(getpid()));
   fs::create_directories(tmp / "models/gains");
   // A local gains file with another nominal speed shadows the project's.
-  std::string g = slurp(kRoot + "/models/gains/hand_tuned.yaml");
+  std::string g = slurp(kRoot + "/models/gains/mission.yaml");
   const auto at = g.find("nominal_speed: 1.5");
   ASSERT_NE(at, std::string::npos);
   g.replace(at, 18, "nominal_speed: 1.25");
-  std::ofstream(tmp / "models/gains/hand_tuned.yaml") << g;
+  std::ofstream(tmp / "models/gains/mission.yaml") << g;
   std::ofstream(tmp / "s.yaml") << slurp(kRoot + "/scenarios/paper_sec4.yaml");
   const Scenario s = load_scenario((tmp / "s.yaml").string());
   EXPECT_EQ(s.gains.nominal_speed, 1.25);
-  EXPECT_EQ(s.gains.source, (tmp / "models/gains/hand_tuned.yaml").string());
+  EXPECT_EQ(s.gains.source, (tmp / "models/gains/mission.yaml").string());
   EXPECT_EQ(s.fleet[0].params.source, kRoot + "/models/vehicles/paper_auv.yaml");  // from the project root
   // Relative references that climb out of the scenario's folder work too.
   std::string t = slurp(kRoot + "/scenarios/paper_sec4.yaml");
@@ -369,7 +369,7 @@ TEST(Scenario, ReferencesResolveFromTheScenarioFolderFirst) {
   const Scenario up = parse_scenario(t, kRoot + "/scenarios/up.yaml", ResourceResolver::standard());
   EXPECT_EQ(up.fleet[0].vehicle_file, "../models/vehicles/paper_auv.yaml");
   const Scenario up_builtin = parse_scenario(t, "scenarios/up.yaml", ResourceResolver::builtin_only());
-  EXPECT_EQ(up_builtin.gains.source, "built-in:models/gains/hand_tuned.yaml");
+  EXPECT_EQ(up_builtin.gains.source, "built-in:models/gains/mission.yaml");
   fs::remove_all(tmp);
 }
 
@@ -542,7 +542,7 @@ TEST(Scenario, BadInputNamesFileLineAndKeyPath) {
 TEST(Scenario, ProblemInAReferencedFileNamesThatFileAndTheKey) {
   const fs::path tmp = fs::temp_directory_path() / ("shoal_scenario_badref_" + std::to_string(getpid()));
   fs::create_directories(tmp);
-  std::string g = slurp(kRoot + "/models/gains/hand_tuned.yaml");
+  std::string g = slurp(kRoot + "/models/gains/mission.yaml");
   const auto at = g.find("  k6: 150");
   ASSERT_NE(at, std::string::npos);
   g.replace(at, 9, "  k6: fast");
