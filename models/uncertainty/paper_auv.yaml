@@ -33,7 +33,6 @@ gathering:               # initial offset from the slot, m
   along: 60
   across: 40
 avoidance_geometry: [0.3, 0.8]   # -d(s)/d(u_f - u_l): cos of the line of sight to the leader (0.51 at the slot)
-side_slip:               # ASSUMED by avoidance, formation and gathering (not by path following); `verify` measures them
+side_slip:               # ASSUMED by formation keeping and gathering (not by path following or avoidance); `verify` measures them
   rate: 0.02             # |beta'|, rad/s
   acceleration: 0.02     # |beta''|, rad/s^2
-  estimate_error: 0.02   # |beta'' - estimate| in the path-following feedforward, rad/s^2

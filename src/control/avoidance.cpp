@@ -35,7 +35,8 @@ FormationAvoider::FormationAvoider(const vehicle::Params& follower, const Gains&
   law_.set_forward_only(true);
 }
 
-Command FormationAvoider::update(const vehicle::State& leader, const vehicle::State& follower, double leader_speed) {
+Command FormationAvoider::update(const vehicle::State& leader, const vehicle::State& follower, double leader_speed,
+                                 const PathErrors& error) {
   // Offsets and speeds are taken along the follower's lane (the detour
   // leaves it and rejoins it with its heading): the formation is laid along
   // the lane, and the leader may be on a detour of its own.
@@ -62,7 +63,7 @@ Command FormationAvoider::update(const vehicle::State& leader, const vehicle::St
   const double pace = std::max(0.0, progress) / std::max(cos_phi, 0.5);
   law_.set_nominal_speed(std::min(
       std::clamp(pace + g_.speed_gain * ds, 0.5 * leader_speed, leader_speed + g_.max_extra_speed), max_speed_));
-  return law_.update(follower, {}, k6_ * sat(ds, ds_limit_));
+  return law_.update(follower, error, k6_ * sat(ds, ds_limit_));
 }
 
 }  // namespace shoal::control

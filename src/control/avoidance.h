@@ -31,7 +31,12 @@ class FormationAvoider {
   FormationAvoider(const vehicle::Params& follower, const Gains& gains, const guidance::Path* detour,
                    double s0 = 0, double slot_distance = Slot::left().distance);
 
-  Command update(const vehicle::State& leader, const vehicle::State& follower, double leader_speed);
+  // `error`: measurement errors added to the path-following errors of the
+  // follower's law (as PathFollower::update takes them).
+  Command update(const vehicle::State& leader, const vehicle::State& follower, double leader_speed,
+                 const PathErrors& error = {});
+  // Continues a law that has been running (PathFollower::resume).
+  void resume(double held_force, double last_beta_rate) { law_.resume(held_force, last_beta_rate); }
   const PathFollower& law() const { return law_; }
   bool done() const { return law_.target_at_end(); }
 

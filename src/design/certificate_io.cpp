@@ -129,8 +129,7 @@ void emit_box(YAML::Emitter& out, const UncertaintyBox& box) {
       << box.avoidance_geometry.hi << YAML::EndSeq;
   out << YAML::Key << "side_slip" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "rate"
       << YAML::Value << box.side_slip_rate << YAML::Key << "acceleration" << YAML::Value
-      << box.side_slip_acceleration << YAML::Key << "estimate_error" << YAML::Value << box.side_slip_estimate_error
-      << YAML::EndMap;
+      << box.side_slip_acceleration << YAML::EndMap;
   out << YAML::EndMap;
 }
 

@@ -333,11 +333,12 @@ LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T,
   if (cert.force_share > 1 || cert.torque_share > 1)
     return fail(fmt::format("saturation may be active on the absorbing set (force {:.2f}, torque {:.2f} of the level)",
                             cert.force_share, cert.torque_share));
+  // The law's own variables (the state's bound and the slack), against the nested limits.
+  if (model.output_slack) cert.bounds += model.output_slack(cert.bounds);
   for (const auto& [i, level] : model.limits)
     if (cert.bounds(i) > level)
       return fail(fmt::format("'{}' may reach its nested saturation ({:.3g} > {:.3g})",
                               model.states[static_cast<std::size_t>(i)], cert.bounds(i), level));
-  if (model.output_slack) cert.bounds += model.output_slack(cert.bounds);
   cert.valid = true;
   return cert;
 }

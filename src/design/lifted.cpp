@@ -199,7 +199,7 @@ LawCertificate certify_lifted(const SampledModel& model, int periods, int subdiv
   }
   out.subdivisions = S;
   out.cuts = pieces;
-  const Eigen::VectorXd& all = out.bounds;
+  const Eigen::VectorXd all = out.bounds;  // the states' bounds (the slack is added below)
   // Each sub-box's feedback share (lifted_box), the largest.
   out.force_share = force;
   out.torque_share = torque;
@@ -214,6 +214,8 @@ LawCertificate certify_lifted(const SampledModel& model, int periods, int subdiv
                              out.force_share, out.torque_share);
     return out;
   }
+  // The law's own variables (the state's bound and the slack), against the nested limits.
+  if (model.output_slack) out.bounds += model.output_slack(all);
   for (const auto& [i, level] : model.limits)
     if (out.bounds(i) > level) {
       out.valid = false;
@@ -221,7 +223,6 @@ LawCertificate certify_lifted(const SampledModel& model, int periods, int subdiv
                                model.states[static_cast<std::size_t>(i)], out.bounds(i), level);
       return out;
     }
-  if (model.output_slack) out.bounds += model.output_slack(out.bounds);
   return out;
 }
 

@@ -22,6 +22,7 @@
 #include <Eigen/LU>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "control/formation.h"
 #include "control/path_following.h"
 #include "design/laws.h"
 
@@ -93,40 +94,84 @@ struct Coefficients {
   bool usable() const { return q_v.lo > 0 && q_vv.lo >= 0 && n_ur.lo > 0 && x_uu.lo > 0 && hat_q_r < 1; }
 };
 
-// Indices of z and of the held values in the continuous model.
-enum Z : int { kS1, kDu, kY1, kPe, kV, kRt, kF, kGh, kDuK, kRtK, kVK, kZ };
+// Indices of z and of the held values in the continuous model: the force,
+// the torque, the sample values the damping acts against, and the target's
+// speed above the nominal (avoidance: the leader's error and gamma ds).
+enum Z : int { kS1, kDu, kY1, kPe, kV, kRt, kF, kGh, kDuK, kRtK, kVK, kTs, kZ };
+constexpr int kMoving = kRt + 1;  // the states that move inside the period
 
-// Law-state coordinates x = (s1, du, y1, psi, dr, v, j): psi = pe + v / V,
-// dr = (1 - q_r) rt - q_v v (the law's dr without its constant), j the
+// Law-state coordinates x = (s1, du, y1, psi, dr, v, j[, ds]): psi = pe + v /
+// V, dr = (1 - q_r) rt - q_v v (the law's dr without its constant), j the
 // law's beta'' estimate times h, i.e. its linearized beta' now less the one
-// it kept from the last sample. The model is built with m, the kept beta',
-// in j's place (xM), then changed to j: the feedforward -m_r j / h is large
-// only when j is, where |beta'| + |m| would count both in full.
-enum X : int { xS1, xDu, xY1, xPsi, xDr, xV, xM, kX, xJ = xM };
-// Inputs at the sample: the five measurement errors and the curvature's
-// constant in the law's dr (the noise of the model), then what the
+// it kept from the last sample; ds (avoidance) the distance error. The model
+// is built with m, the kept beta', in j's place (xM), then changed to j: the
+// feedforward -m_r j / h is large only when j is, where |beta'| + |m| would
+// count both in full.
+enum X : int { xS1, xDu, xY1, xPsi, xDr, xV, xM, xDs, xJ = xM };
+// Inputs at the sample: the five measurement errors, the curvature's
+// constant in the law's dr, for avoidance the leader's speed error and the
+// distance's measurement error (the noise of the model); then what the
 // linearized state leaves out of the law's beta' and psi (state-dependent:
 // in the remainder).
-enum N : int { nS1, nDu, nY1, nPsi, nDr, nCurvature, kNoise, nBetaRate = kNoise, nPsiLin, kN };
+enum N : int { nS1, nDu, nY1, nPsi, nDr, nCurvature, nLeader, nDistance };
+
+// What avoidance in formation adds to path following: the distance error ds
+// (ds' = -geo (u - u_l)), the target paced at u_l + gamma ds, and k6 ds in
+// the surge feedback.
+struct Variant {
+  bool distance = false;
+  double gamma = 0, k6 = 0;
+  int nx() const { return distance ? xDs + 1 : xM + 1; }
+  int noise() const { return distance ? nDistance + 1 : nCurvature + 1; }
+  int beta_rate() const { return noise(); }  // the two linearization errors' columns
+  int psi_lin() const { return noise() + 1; }
+  int inputs() const { return noise() + 2; }
+};
 
 struct Linear {
+  Variant var;
   double V = 0;                       // speed at the center
   double a_u = 0, a_r = 0, kappa_u = 0, rho_r = 0, rho_v = 0, q_r = 0, q_v = 0;
   Eigen::MatrixXd Z, Z_abs, exp_abs;  // kZ x kZ: the continuous model, |Z|, e^(|Z| h)
-  Eigen::MatrixXd int_abs;            // kRt+1 square: integral over [0, h] of e^(|Z_zz| s)
-  Eigen::MatrixXd A, E;               // kX x kX, kX x kN: the period's map at the center, no coupling
+  Eigen::MatrixXd int_abs;            // kMoving square: integral over [0, h] of e^(|Z_zz| s)
+  Eigen::MatrixXd A, E;               // nx x nx, nx x inputs: the period's map at the center, no coupling
   // Their parts through the input gains a_u (the force) and a_r (the held
   // torque), at the center: the map is affine in each gain (the inputs'
   // columns of the exponential are linear in them), so those two are box
   // parameters, and the law's large feedforward keeps its correlation with
   // the state it is computed from.
   Eigen::MatrixXd A_force, E_force, A_torque, E_torque;
-  Eigen::VectorXd to_beta_rate, to_psi;  // |E| columns of the two linearization errors
-  Eigen::MatrixXd Q_abs;              // |z -> x| for the remainder (kX x 6, in the j coordinates)
+  // |E| columns of the two linearization errors and (avoidance) of the distance's error.
+  Eigen::VectorXd to_beta_rate, to_psi, to_distance;
+  Eigen::MatrixXd Q_abs;              // |z -> x| for the remainder (nx x kMoving, in the j coordinates)
+
+  // The period's map at parameters p (a_u, a_r, speed, curvature or geometry).
+  void at(const std::vector<double>& p, double h, Eigen::MatrixXd& Ap, Eigen::MatrixXd& Ep) const {
+    const double fu = p[0] / a_u - 1, fr = p[1] / a_r - 1;
+    Ap = A + fu * A_force + fr * A_torque;
+    Ep = (E + fu * E_force + fr * E_torque).leftCols(var.noise());
+    if (!var.distance) {
+      // The Frenet frame's turn: s1' += c u_d y1, y1' -= c u_d s1, frozen over the period.
+      Ap(xS1, xY1) += h * p[3] * p[2];
+      Ap(xY1, xS1) -= h * p[3] * p[2];
+      return;
+    }
+    // ds' = -geo (u - u_l) and s1' = u - u_l - gamma (ds_k + n_ds): the
+    // distance moves by -geo times s1's change plus h gamma (ds_k + n_ds),
+    // exactly, with s1's row at these parameters.
+    const double geo = p[3];
+    Ap.row(xDs) = Eigen::RowVectorXd::Unit(var.nx(), xDs) -
+                  geo * (Ap.row(xS1) - Eigen::RowVectorXd::Unit(var.nx(), xS1) +
+                         h * var.gamma * Eigen::RowVectorXd::Unit(var.nx(), xDs));
+    Ep.row(xDs) = -geo * (Ep.row(xS1) + h * var.gamma * Eigen::RowVectorXd::Unit(var.noise(), nDistance));
+  }
 };
 
-Linear center_model(const Coefficients& k, const control::PathFollowingGains& g, const UncertaintyBox& box, double h) {
+Linear center_model(const Coefficients& k, const control::PathFollowingGains& g, const UncertaintyBox& box, double h,
+                    const Variant& var) {
   Linear L;
+  L.var = var;
+  const int nx = var.nx(), ni = var.inputs();
   L.V = box.speed.mid();
   L.a_u = k.a_u.mid(), L.a_r = k.a_r.mid(), L.q_r = k.q_r.mid(), L.q_v = k.q_v.mid();
   L.kappa_u = L.a_u * k.x_uu.mid() * 2 * L.V;
@@ -134,7 +179,7 @@ Linear center_model(const Coefficients& k, const control::PathFollowingGains& g,
   L.rho_v = L.a_r * k.n_uv.mid() * L.V;
   Eigen::MatrixXd& Z = L.Z;
   Z = Eigen::MatrixXd::Zero(kZ, kZ);
-  Z(kS1, kDu) = 1;
+  Z(kS1, kDu) = 1, Z(kS1, kTs) = -1;
   Z(kDu, kF) = L.a_u, Z(kDu, kDu) = -L.kappa_u, Z(kDu, kDuK) = L.kappa_u;
   Z(kY1, kPe) = L.V, Z(kY1, kV) = 1;
   Z(kPe, kRt) = 1;
@@ -144,14 +189,13 @@ Linear center_model(const Coefficients& k, const control::PathFollowingGains& g,
   L.Z_abs = Z.cwiseAbs();
   L.exp_abs = (L.Z_abs * h).exp();
   {
-    const int n = kRt + 1;
-    Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-    aug.topLeftCorner(n, n) = L.Z_abs.topLeftCorner(n, n);
-    aug.topRightCorner(n, n).setIdentity();
-    L.int_abs = (aug * h).exp().topRightCorner(n, n);
+    Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(2 * kMoving, 2 * kMoving);
+    aug.topLeftCorner(kMoving, kMoving) = L.Z_abs.topLeftCorner(kMoving, kMoving);
+    aug.topRightCorner(kMoving, kMoving).setIdentity();
+    L.int_abs = (aug * h).exp().topRightCorner(kMoving, kMoving);
   }
   // x -> z at the sample, z -> x after the period.
-  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(kRt + 1, kX), Q = Eigen::MatrixXd::Zero(kRt + 1, kRt + 1);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(kMoving, nx), Q = Eigen::MatrixXd::Zero(kMoving, kMoving);
   P(kS1, xS1) = P(kDu, xDu) = P(kY1, xY1) = P(kV, xV) = 1;
   P(kPe, xPsi) = 1, P(kPe, xV) = -1 / L.V;
   P(kRt, xDr) = 1 / (1 - k.hat_q_r), P(kRt, xV) = k.hat_q_v / (1 - k.hat_q_r);
@@ -160,75 +204,113 @@ Linear center_model(const Coefficients& k, const control::PathFollowingGains& g,
   Q(xDr, kRt) = 1 - k.hat_q_r, Q(xDr, kV) = -k.hat_q_v;
 
   // The law's linearized beta' at the sample, and the held values.
-  const Eigen::RowVectorXd beta_rate = -k.hat_q_r * P.row(kRt) - k.hat_q_v * Eigen::RowVectorXd::Unit(kX, xV);
-  Eigen::MatrixXd Ux = Eigen::MatrixXd::Zero(kZ - kF, kX), Un = Eigen::MatrixXd::Zero(kZ - kF, kN);
+  const Eigen::RowVectorXd beta_rate = -k.hat_q_r * P.row(kRt) - k.hat_q_v * Eigen::RowVectorXd::Unit(nx, xV);
+  Eigen::MatrixXd Ux = Eigen::MatrixXd::Zero(kZ - kF, nx), Un = Eigen::MatrixXd::Zero(kZ - kF, ni);
   Ux(0, xS1) = g.k1, Ux(0, xDu) = g.k2;
   Un(0, nS1) = g.k1, Un(0, nDu) = g.k2;
   // G_h = G_s - m_r beta''_hat, beta''_hat = (beta' + delta - m) / h.
   Ux(1, xY1) = g.k3, Ux(1, xPsi) = g.k4, Ux(1, xDr) = g.k5;
-  Ux.row(1) -= k.hat_m_r / h * (beta_rate - Eigen::RowVectorXd::Unit(kX, xM));
+  Ux.row(1) -= k.hat_m_r / h * (beta_rate - Eigen::RowVectorXd::Unit(nx, xM));
   Un(1, nY1) = g.k3, Un(1, nPsi) = g.k4, Un(1, nDr) = g.k5;
-  Un(1, nBetaRate) = g.k5 - k.hat_m_r / h, Un(1, nCurvature) = g.k5, Un(1, nPsiLin) = g.k4;
+  Un(1, var.beta_rate()) = g.k5 - k.hat_m_r / h, Un(1, nCurvature) = g.k5, Un(1, var.psi_lin()) = g.k4;
   Ux.row(2) = P.row(kDu), Ux.row(3) = P.row(kRt), Ux.row(4) = P.row(kV);
-  const Eigen::MatrixXd Phi = Phi_all.topLeftCorner(kRt + 1, kRt + 1), Gam = Phi_all.block(0, kF, kRt + 1, kZ - kF);
-  L.A = Eigen::MatrixXd::Zero(kX, kX);
-  L.E = Eigen::MatrixXd::Zero(kX, kN);
-  L.A.topRows(kRt + 1) = Q * (Phi * P + Gam * Ux);
-  L.E.topRows(kRt + 1) = Q * Gam * Un;
+  if (var.distance) {
+    // The law's du is u less its target's speed u_l + gamma (ds + n_ds), so
+    // F = k1 s1 + k2 (du - dl - gamma (ds + n_ds)) + k6 (ds + n_ds), with du
+    // = u - V and dl the leader's speed error; the target runs gamma (ds +
+    // n_ds) + dl faster than V.
+    const double k_ds = var.k6 - g.k2 * var.gamma;
+    Ux(0, xDs) = k_ds, Un(0, nLeader) = -g.k2, Un(0, nDistance) = k_ds;
+    Ux(5, xDs) = var.gamma, Un(5, nLeader) = 1, Un(5, nDistance) = var.gamma;
+  }
+  const Eigen::MatrixXd Phi = Phi_all.topLeftCorner(kMoving, kMoving), Gam = Phi_all.block(0, kF, kMoving, kZ - kF);
+  L.A = Eigen::MatrixXd::Zero(nx, nx);
+  L.E = Eigen::MatrixXd::Zero(nx, ni);
+  L.A.topRows(kMoving) = Q * (Phi * P + Gam * Ux);
+  L.E.topRows(kMoving) = Q * Gam * Un;
   L.A.row(xM) = beta_rate;
-  L.E(xM, nBetaRate) = 1;
-  L.A_force = L.A_torque = Eigen::MatrixXd::Zero(kX, kX);
-  L.E_force = L.E_torque = Eigen::MatrixXd::Zero(kX, kN);
-  L.A_force.topRows(kRt + 1) = Q * Gam.col(0) * Ux.row(0);
-  L.E_force.topRows(kRt + 1) = Q * Gam.col(0) * Un.row(0);
-  L.A_torque.topRows(kRt + 1) = Q * Gam.col(1) * Ux.row(1);
-  L.E_torque.topRows(kRt + 1) = Q * Gam.col(1) * Un.row(1);
+  L.E(xM, var.beta_rate()) = 1;
+  L.A_force = L.A_torque = Eigen::MatrixXd::Zero(nx, nx);
+  L.E_force = L.E_torque = Eigen::MatrixXd::Zero(nx, ni);
+  L.A_force.topRows(kMoving) = Q * Gam.col(0) * Ux.row(0);
+  L.E_force.topRows(kMoving) = Q * Gam.col(0) * Un.row(0);
+  L.A_torque.topRows(kMoving) = Q * Gam.col(1) * Ux.row(1);
+  L.E_torque.topRows(kMoving) = Q * Gam.col(1) * Un.row(1);
   // m -> j = beta'(x) - m.
-  Eigen::MatrixXd S = Eigen::MatrixXd::Identity(kX, kX);
-  S.row(xJ) = beta_rate - Eigen::RowVectorXd::Unit(kX, xM);
+  Eigen::MatrixXd S = Eigen::MatrixXd::Identity(nx, nx);
+  S.row(xJ) = beta_rate - Eigen::RowVectorXd::Unit(nx, xM);
   const Eigen::MatrixXd S_inv = S.inverse();
   for (Eigen::MatrixXd* a : {&L.A, &L.A_force, &L.A_torque}) *a = S * *a * S_inv;
   for (Eigen::MatrixXd* e : {&L.E, &L.E_force, &L.E_torque}) *e = S * *e;
-  Eigen::MatrixXd Qx = Eigen::MatrixXd::Zero(kX, kRt + 1);
-  Qx.topRows(kRt + 1) = Q;
+  Eigen::MatrixXd Qx = Eigen::MatrixXd::Zero(nx, kMoving);
+  Qx.topRows(kMoving) = Q;
   L.Q_abs = (S * Qx).cwiseAbs();
-  L.to_beta_rate = L.E.col(nBetaRate).cwiseAbs();
-  L.to_psi = L.E.col(nPsiLin).cwiseAbs();
+  // The state-dependent errors' columns, with the distance row they move
+  // too (at geo's largest; the radius of a_u is small beside them and is
+  // taken at its top).
+  Eigen::MatrixXd E_full = L.E + (k.a_u.hi / L.a_u - 1) * L.E_force;
+  if (var.distance) {
+    E_full.row(xDs) = -box.avoidance_geometry.hi *
+                      (E_full.row(xS1) + h * var.gamma * Eigen::RowVectorXd::Unit(ni, nDistance));
+    L.to_distance = E_full.col(nDistance).cwiseAbs();
+  } else {
+    L.to_distance = Eigen::VectorXd::Zero(nx);
+  }
+  L.to_beta_rate = E_full.col(var.beta_rate()).cwiseAbs();
+  L.to_psi = E_full.col(var.psi_lin()).cwiseAbs();
   return L;
 }
 
 // What the linearized state leaves out of the law's psi (atan(v / u)
 // against v / V) and of its beta' ((u v' - v u') / (u^2 + v^2) against
-// -q_r r - q_v v), for |e| <= e: state-dependent measurement errors.
+// -q_r r - q_v v), for |e| <= e and a force bound F: state-dependent
+// measurement errors.
 struct Linearization {
   double psi = 0, beta_rate = 0;
-  double F = 0;  // the feedback force's bound (u' enters beta')
 };
-Linearization linearization(const Coefficients& co, const UncertaintyBox& box, double V,
-                            const control::PathFollowingGains& k, const control::Saturation& sat,
-                            const Eigen::VectorXd& noise, const Eigen::VectorXd& e) {
+Linearization linearization(const Coefficients& co, const UncertaintyBox& box, double V, double F,
+                            const Eigen::VectorXd& e) {
   Linearization out;
   const double cV = box.curvature * box.speed.hi, v_eq = co.sway_ratio.hi * cV;
   const double dv = e(xV), v = dv + v_eq, du = e(xDu), dV = deviation(box.speed, V);
   const double rt = (e(xDr) + co.hat_q_v * dv) / (1 - co.hat_q_r), r_abs = rt + cV;
   const double u_lo = std::max(box.speed.lo - du, 1e-3), u_hi = box.speed.hi + du;
-  out.F = std::min(sat.force, std::abs(k.k1) * (e(xS1) + noise(nS1)) + std::abs(k.k2) * (du + noise(nDu)));
   // atan(v / u) - atan(v_eq / u_d) - dv / V
   out.psi = std::pow(v / u_lo, 3) / 3 + std::pow(v_eq / box.speed.lo, 3) / 3 + v * du / (u_lo * box.speed.lo) +
             dv * dV / (box.speed.lo * V);
   // u' from the force the law held before and the drag it cancels now.
-  const double u_dot = (out.F + 4 * co.hat_x_uu * u_hi * du + 4 * co.hat_x_vv * v * dv) / co.hat_m_u;
+  const double u_dot = (F + 4 * co.hat_x_uu * u_hi * du + 4 * co.hat_x_vv * v * dv) / co.hat_m_u;
   out.beta_rate = co.hat_q_vv * v * v / u_lo + (co.hat_q_r * r_abs + co.hat_q_v * v) * v * v / (u_lo * u_lo) +
                   v * u_dot / (u_lo * u_lo);
   return out;
 }
 
-}  // namespace
+// For avoidance: the leader's errors (its certificate) and how fast its
+// speed error moves.
+struct LeaderTerms {
+  double du = 0, psi = 0, y1 = 0, du_rate = 0;
+};
 
-SampledModel path_following_model(const control::Gains& g, const UncertaintyBox& box) {
+// Avoidance: ds is the distance error's part through the along-lane offset
+// (ds' = -geo (u - u_l)); the lateral offset moves the measured distance by
+// at most sight (|y1| + |y1_l|) (the two vehicles' cross-track errors, both
+// bounded), and the distance's curvature in the offsets by their squares
+// over 2 s. A state-dependent error of the distance the law measures.
+double lateral_error(const Eigen::VectorXd& e, const LeaderTerms& leader, double sight, double geo_lo, double s_min) {
+  const double lateral = e(xY1) + leader.y1, along = e(xDs) / geo_lo;
+  return sight * lateral + (along * along + lateral * lateral) / (2 * s_min);
+}
+
+// The model of path following (var.distance false) or avoidance in
+// formation (true), on `box` (avoidance: straight parallel paths, the box's
+// curvature taken as 0 by the caller).
+SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, const Variant& var,
+                        const LeaderTerms& leader) {
   SampledModel m;
-  m.law = Law::path_following;
+  const int nx = var.nx(), nn = var.noise();
+  m.law = var.distance ? Law::avoidance : Law::path_following;
   m.states = {"s1", "du", "y1", "psi", "dr", "v", "beta_step"};
+  if (var.distance) m.states.push_back("ds");
   const double h = g.h;
   const control::PathFollowingGains k = g.path_following;
   const Coefficients co(box);
@@ -239,49 +321,54 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
   const double cV_max = box.curvature * box.speed.hi;
   const double curvature_bias = cV_max * std::max(std::abs(co.hat_q_r - co.hat_q_v * co.sway_ratio.lo),
                                                   std::abs(co.hat_q_r - co.hat_q_v * co.sway_ratio.hi));
-  m.noise = Eigen::VectorXd(kNoise);
-  m.noise << n.s1, n.du, n.y1, n.psi, n.dr, curvature_bias;
+  m.noise = Eigen::VectorXd(nn);
+  m.noise.head(nCurvature + 1) << n.s1, n.du, n.y1, n.psi, n.dr, curvature_bias;
+  if (var.distance) m.noise.tail(2) << leader.du, n.distance;
   if (!co.usable()) {
     // Nothing to certify: an undamped sway or yaw (or drag of the wrong
     // sign) in the box. The model is then a unit map that never contracts.
-    m.param_names = {};
-    m.nominal = {};
-    m.step = [](const std::vector<double>&, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
-      A = Eigen::MatrixXd::Identity(kX, kX);
-      E = Eigen::MatrixXd::Zero(kX, kNoise);
+    m.step = [nx, nn](const std::vector<double>&, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+      A = Eigen::MatrixXd::Identity(nx, nx);
+      E = Eigen::MatrixXd::Zero(nx, nn);
     };
-    m.remainder = [](const Eigen::VectorXd&) { return Eigen::VectorXd::Constant(kX, kInf); };
-    m.force_row = m.torque_row = Eigen::RowVectorXd::Zero(kX);
-    m.force_noise = m.torque_noise = Eigen::RowVectorXd::Zero(kNoise);
+    m.remainder = [nx](const Eigen::VectorXd&) { return Eigen::VectorXd::Constant(nx, kInf); };
+    m.force_row = m.torque_row = Eigen::RowVectorXd::Zero(nx);
+    m.force_noise = m.torque_noise = Eigen::RowVectorXd::Zero(nn);
     return m;
   }
-  const Linear L = center_model(co, k, box, h);
-  // Only the Frenet frame's turn is left to the vertices: s1' += c u_d y1,
-  // y1' -= c u_d s1, frozen over the period (its variation is in w).
-  m.param_names = {"a_u", "a_r", "speed", "curvature"};
-  m.params = {co.a_u, co.a_r, box.speed, {-box.curvature, box.curvature}};
-  m.nominal = {L.a_u, L.a_r, L.V, 0.0};
-  m.step = [L, h](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
-    const double fu = p[0] / L.a_u - 1, fr = p[1] / L.a_r - 1;
-    A = L.A + fu * L.A_force + fr * L.A_torque;
-    E = (L.E + fu * L.E_force + fr * L.E_torque).leftCols(kNoise);
-    A(xS1, xY1) += h * p[3] * p[2];
-    A(xY1, xS1) -= h * p[3] * p[2];
-  };
-  m.force_row = Eigen::RowVectorXd::Zero(kX);
+  const Linear L = center_model(co, k, box, h, var);
+  if (var.distance) {
+    m.param_names = {"a_u", "a_r", "speed", "geometry"};
+    m.params = {co.a_u, co.a_r, box.speed, box.avoidance_geometry};
+    m.nominal = {L.a_u, L.a_r, L.V, box.avoidance_geometry.mid()};
+  } else {
+    m.param_names = {"a_u", "a_r", "speed", "curvature"};
+    m.params = {co.a_u, co.a_r, box.speed, {-box.curvature, box.curvature}};
+    m.nominal = {L.a_u, L.a_r, L.V, 0.0};
+  }
+  m.step = [L, h](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) { L.at(p, h, A, E); };
+  const double k_ds = var.k6 - k.k2 * var.gamma;
+  m.force_row = Eigen::RowVectorXd::Zero(nx);
   m.force_row(xS1) = k.k1, m.force_row(xDu) = k.k2;
-  m.force_noise = Eigen::RowVectorXd::Zero(kNoise);
+  m.force_noise = Eigen::RowVectorXd::Zero(nn);
   m.force_noise(nS1) = k.k1, m.force_noise(nDu) = k.k2;
-  m.torque_row = Eigen::RowVectorXd::Zero(kX);
+  if (var.distance) m.force_row(xDs) = k_ds, m.force_noise(nLeader) = -k.k2, m.force_noise(nDistance) = k_ds;
+  m.torque_row = Eigen::RowVectorXd::Zero(nx);
   m.torque_row(xY1) = k.k3, m.torque_row(xPsi) = k.k4, m.torque_row(xDr) = k.k5;
-  m.torque_noise = Eigen::RowVectorXd::Zero(kNoise);
+  m.torque_noise = Eigen::RowVectorXd::Zero(nn);
   m.torque_noise(nY1) = k.k3, m.torque_noise(nPsi) = k.k4, m.torque_noise(nDr) = k.k5;
   m.torque_noise(nCurvature) = k.k5;
   m.force_sat = g.saturation.force;
   m.torque_sat = g.saturation.torque;
   m.limits = {{xS1, k.s1_limit - n.s1}, {xY1, k.y1_limit - n.y1}};
-  m.subsystems = {2, 5};
-  m.cuts = {1, 1, 1, 9};  // the curvature: constant along each arc of a path
+  if (var.distance) {
+    // Inside the set: k6's saturation at ds_limit and the target's speed clamp inactive.
+    const double clamp = (g.gathering.max_extra_speed - leader.du) / std::max(var.gamma, 1e-9);
+    m.limits.push_back({xDs, std::min(k.ds_limit, clamp) - n.distance});
+  }
+  m.subsystems = var.distance ? std::vector<int>{2, 5, 1} : std::vector<int>{2, 5};
+  // The curvature (path following): constant along each arc of a path.
+  m.cuts = {1, 1, 1, var.distance ? 1 : 9};
   // The sway's slow mode (0.3 1/s) and the feedforward's memory make the
   // powers of A transient for long: lifted steps of 100 periods and more
   // keep |A^N| small, so the set at the lifted steps is close to the offset.
@@ -289,19 +376,31 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
   const control::Saturation sat = g.saturation;
   const double max_speed = box.nominal.max_speed;
   const Eigen::VectorXd noise = m.noise;
-  m.feedback_slack = [co, L, box, k, sat, noise](const Eigen::VectorXd& e) {
-    const Linearization d = linearization(co, box, L.V, k, sat, noise, e);
-    return Eigen::Vector2d(0, std::abs(k.k4) * d.psi + std::abs(k.k5) * d.beta_rate);
+  const Eigen::RowVectorXd f_row = m.force_row.cwiseAbs(), f_noise = m.force_noise.cwiseAbs();
+  const double geo_hi = box.avoidance_geometry.hi, geo_lo = box.avoidance_geometry.lo;
+  const double sight = std::sqrt(std::max(0.0, 1 - geo_lo * geo_lo));
+  const double s_min = control::Slot::left().distance - k.ds_limit;
+  auto lateral = [var, leader, sight, geo_lo, s_min](const Eigen::VectorXd& e) {
+    return var.distance ? lateral_error(e, leader, sight, geo_lo, s_min) : 0.0;
   };
-  m.output_slack = [co, L, box, k, sat, noise](const Eigen::VectorXd& e) {
-    const Linearization d = linearization(co, box, L.V, k, sat, noise, e);
-    Eigen::VectorXd out = Eigen::VectorXd::Zero(kX);
+  auto force = [sat, f_row, f_noise, noise, lateral, k_ds](const Eigen::VectorXd& e) {
+    return std::min(sat.force, f_row.dot(e) + f_noise.dot(noise) + std::abs(k_ds) * lateral(e));
+  };
+  m.feedback_slack = [co, L, box, k, force, lateral, k_ds](const Eigen::VectorXd& e) {
+    const Linearization d = linearization(co, box, L.V, force(e), e);
+    return Eigen::Vector2d(std::abs(k_ds) * lateral(e), std::abs(k.k4) * d.psi + std::abs(k.k5) * d.beta_rate);
+  };
+  m.output_slack = [co, L, box, force, lateral, var, nx](const Eigen::VectorXd& e) {
+    const Linearization d = linearization(co, box, L.V, force(e), e);
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(nx);
     out(xPsi) = d.psi;
     out(xDr) = d.beta_rate;  // the law's dr also carries the constant: its bound is in the noise
+    if (var.distance) out(xDs) = lateral(e);
     return out;
   };
-  m.remainder = [co, L, box, h, k, sat, noise, max_speed](const Eigen::VectorXd& e) -> Eigen::VectorXd {
-    const Eigen::VectorXd bad = Eigen::VectorXd::Constant(kX, kInf);
+  m.remainder = [co, L, box, h, k, sat, noise, max_speed, force, lateral, var, leader, geo_hi,
+                 nx](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+    const Eigen::VectorXd bad = Eigen::VectorXd::Constant(nx, kInf);
     const double V = L.V, cV = box.curvature * box.speed.hi, dV = deviation(box.speed, V);
     const double v_eq = co.sway_ratio.hi * cV;
     // At the sample (v: the departure from the turn's sway).
@@ -311,8 +410,8 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
     const double u_lo = box.speed.lo - du, u_hi = box.speed.hi + du;
     // The side-slip is the paper's only above kSlipFadeTo (the law fades it out near rest).
     if (u_lo < control::kSlipFadeTo) return bad;
-    const Linearization d = linearization(co, box, V, k, sat, noise, e);
-    const double F = d.F;
+    const double F = force(e);
+    const Linearization d = linearization(co, box, V, F, e);
     // The law's top-speed clamp must stay inactive.
     if (F > co.hat_m_u * (max_speed - u_hi) / h) return bad;
     const double G = std::min(sat.torque, std::abs(k.k3) * (e(xY1) + noise(nY1)) +
@@ -320,28 +419,33 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
                                               std::abs(k.k5) * (e(xDr) + noise(nDr) + noise(nCurvature) + d.beta_rate));
     const double beta_ddot = (e(xJ) + d.beta_rate) / h;
     const double G_h = G + co.hat_m_r * beta_ddot;
+    const double ds_error = lateral(e);
+    const double ts = var.distance ? leader.du + var.gamma * (e(xDs) + noise(nDistance) + ds_error) : 0.0;
 
     // Inside the period: absolute bounds of z (env) and of its change (moved),
     // a monotone fixed point with the rates w.
     Eigen::VectorXd z0 = Eigen::VectorXd::Zero(kZ);
-    z0 << e(xS1), du, e(xY1), pe, v, rt, F, G_h, du, rt, v;
+    z0 << e(xS1), du, e(xY1), pe, v, rt, F, G_h, du, rt, v, ts;
     const Eigen::VectorXd free_env = L.exp_abs * z0, free_moved = free_env - z0;
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(kRt + 1), env, moved;
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(kMoving), env, moved;
+    double psi = 0;
     bool settled = false;
     for (int it = 0; it < 200 && !settled; ++it) {
       const Eigen::VectorXd spread = L.int_abs * w;
-      env = free_env.head(kRt + 1) + spread;
-      moved = free_moved.head(kRt + 1) + spread;
+      env = free_env.head(kMoving) + spread;
+      moved = free_moved.head(kMoving) + spread;
       const double ui_lo = box.speed.lo - env(kDu), ui_hi = box.speed.hi + env(kDu);
       if (ui_lo < control::kSlipFadeTo) return bad;
       const double dvi = env(kV), vi = dvi + v_eq, ri = env(kRt) + cV;  // vi, ri: |v|, |r|
       // The Frenet heading error, side-slip included: pe + atan(v / u) - atan(v_eq / u_d).
-      const double psi = env(kPe) + dvi / ui_lo + v_eq * env(kDu) / (ui_lo * box.speed.lo);
-      if (psi > 0.5) return bad;                // the small-angle bounds below assume it
+      psi = env(kPe) + dvi / ui_lo + v_eq * env(kDu) / (ui_lo * box.speed.lo);
+      if (psi > 0.5) return bad;  // the small-angle bounds below assume it
       const double vt = std::hypot(ui_hi, vi);
       const Interval u{ui_lo, ui_hi}, u2{2 * ui_lo, 2 * ui_hi};
-      Eigen::VectorXd next(kRt + 1);
+      Eigen::VectorXd next(kMoving);
       next(kS1) = vi * vi / (2 * ui_lo) + vt * psi * psi / 2 + cV * moved(kY1);
+      // Avoidance: the target's pace is the leader's progress along the lane, u_l cos(its course error).
+      if (var.distance) next(kS1) += (box.speed.hi + leader.du) * leader.psi * leader.psi / 2;
       next(kDu) = co.a_u.hi * (co.dX_uu * ui_hi * ui_hi + co.dX_vv * vi * vi) +
                   deviation(product(product(co.a_u, co.x_uu), u2), L.kappa_u) * moved(kDu) +
                   co.a_u.hi * magnitude(co.x_vv) * 2 * vi * moved(kV);
@@ -364,10 +468,50 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
       w = next;
     }
     if (!settled) return bad;
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(nx);
+    const Eigen::VectorXd moved_by_w = L.int_abs * w;
+    out = L.Q_abs * moved_by_w;
+    if (var.distance) {
+      // ds' + geo (u - u_l): the courses' cosines along the lane, the
+      // leader's speed error moving inside the period; and u's own
+      // remainder, which the exact ds row (through s1) does not see.
+      const double ui_hi = box.speed.hi + env(kDu) + leader.du;
+      const double rate = ui_hi * (psi * psi + leader.psi * leader.psi) / 2 + geo_hi * leader.du_rate * h;
+      out(xDs) += h * rate + geo_hi * h * moved_by_w(kDu);
+    }
     // The linearization errors act at the sample, like measurement errors.
-    return Eigen::VectorXd(L.Q_abs * (L.int_abs * w) + L.to_beta_rate * d.beta_rate + L.to_psi * d.psi);
+    return Eigen::VectorXd(out + L.to_beta_rate * d.beta_rate + L.to_psi * d.psi + L.to_distance * ds_error);
   };
   return m;
+}
+
+}  // namespace
+
+SampledModel path_following_model(const control::Gains& g, const UncertaintyBox& box) {
+  return sway_model(g, box, Variant{}, LeaderTerms{});
+}
+
+SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& leader) {
+  // Straight parallel paths: the follower's detour leg beside the leader's lane.
+  UncertaintyBox straight = box;
+  straight.curvature = 0;
+  Variant var;
+  var.distance = true;
+  var.gamma = g.gathering.speed_gain;
+  var.k6 = g.path_following.k6;
+  LeaderTerms lt;
+  if (leader.valid) {
+    lt.du = leader.bound("du");
+    lt.psi = leader.bound("psi");
+    lt.y1 = leader.bound("y1");
+    // The leader's speed error moves by its feedback force and drag mismatch.
+    const Coefficients co(box);
+    const double u = box.speed.hi + lt.du;
+    lt.du_rate = co.a_u.hi * (leader.force_share * g.saturation.force + co.dX_uu * u * u);
+  } else {
+    lt.du = lt.psi = lt.y1 = kInf;
+  }
+  return sway_model(g, straight, var, lt);
 }
 
 }  // namespace shoal::design

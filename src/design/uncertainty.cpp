@@ -64,7 +64,6 @@ UncertaintyBox UncertaintyBox::scaled(double factor) const {
   b.avoidance_geometry = {gm - gh, gm + gh};
   b.side_slip_rate *= factor;
   b.side_slip_acceleration *= factor;
-  b.side_slip_estimate_error *= factor;
   return b;
 }
 
@@ -135,7 +134,6 @@ UncertaintyBox parse_uncertainty(const std::string& text, const std::string& sou
     KeyReader s = r.child("side_slip");
     b.side_slip_rate = s.number("rate", 0, 10);
     b.side_slip_acceleration = s.number("acceleration", 0, 10);
-    b.side_slip_estimate_error = s.number("estimate_error", 0, 10);
     s.done();
   }
   r.done();

@@ -30,7 +30,7 @@ namespace {
 
 using guidance::Vec2;
 
-constexpr int kMaxVariables = 6;
+constexpr int kMaxVariables = 7;
 constexpr double kStartArc = 30;  // m of path before the target's start (clear of the spline's end)
 
 std::uint64_t splitmix64(std::uint64_t x) {
@@ -173,9 +173,9 @@ struct RunResult {
   std::uint64_t periods = 0, saturated = 0;
   long reach = -1;    // gathering: periods to the admissible set, -1 not reached
   long horizon = 0;   // gathering: the periods it was given
-  // The side-slip quantities the certificates assume bounded, over the
-  // whole run: |beta'|, |beta''|, |beta'' - the feedforward's estimate|.
-  std::array<double, 3> slip{};
+  // The side-slip quantities the certificates of formation keeping and
+  // gathering assume bounded, over the whole run: |beta'|, |beta''|.
+  std::array<double, 2> slip{};
   // A state that is no longer finite: the run diverged, every error is
   // infinite and the run stops there.
   bool blew_up = false;
@@ -192,14 +192,12 @@ struct RunResult {
   static void keep(double& m, double e) { m = std::isfinite(e) ? std::max(m, std::abs(e)) : HUGE_VAL; }
   void see(int v, double e) { keep(max[v], e); }
   // One period [t_k, t_k+1) under a held input: the plant's beta' at both
-  // ends, their difference over h (the period's beta''), and its distance
-  // from the feedforward's estimate (path-following laws; else pass NaN).
-  void see_slip(double rate_start, double rate_end, double h, double estimate) {
+  // ends and their difference over h (the period's beta'').
+  void see_slip(double rate_start, double rate_end, double h) {
     keep(slip[0], rate_start);
     keep(slip[0], rate_end);
     const double acceleration = (rate_end - rate_start) / h;
     keep(slip[1], acceleration);
-    if (!std::isnan(estimate)) keep(slip[2], acceleration - estimate);
   }
 };
 
@@ -215,28 +213,14 @@ double plant_beta_rate(const vehicle::Params& plant, const vehicle::State& x, co
 // side-slip recorded; false when either state diverged (the run stops).
 bool advance_pair(RunResult& r, const vehicle::Params& follower, const vehicle::Integrator& plant,
                   const vehicle::Integrator& leader_plant, vehicle::State& xf, vehicle::State& xl,
-                  const vehicle::Input& f_in, const vehicle::Input& l_in, double h, double estimate) {
+                  const vehicle::Input& f_in, const vehicle::Input& l_in, double h) {
   const double b0 = plant_beta_rate(follower, xf, f_in);
   xl = leader_plant.advance(xl, l_in, h);
   xf = plant.advance(xf, f_in, h);
   if (r.diverged(xf) || r.diverged(xl)) return false;
-  r.see_slip(b0, plant_beta_rate(follower, xf, f_in), h, estimate);
+  r.see_slip(b0, plant_beta_rate(follower, xf, f_in), h);
   return true;
 }
-
-// The path-following law's estimate of beta'' at a sample: the difference of
-// its model-based beta' (control::path_errors, the function the law calls)
-// at this sample and the last, over h; 0 at the first sample, as in the law.
-struct BetaEstimate {
-  double last = 0;
-  bool has_last = false;
-  double next(double beta_rate, double h) {
-    const double e = has_last ? (beta_rate - last) / h : 0.0;
-    last = beta_rate;
-    has_last = true;
-    return e;
-  }
-};
 
 // Path lengths are rounded up to whole kilometres: a path generously long
 // for the run, and the same path (the same set-up) for nearby durations,
@@ -411,7 +395,7 @@ RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, cons
       keeper.observe(rp.s + ns, rp.theta + nt);
     }
     if (r.diverged(xf) || r.diverged(xl)) break;
-    r.see_slip(b0, plant_beta_rate(d.plant, xf, fc.input), h, NAN);
+    r.see_slip(b0, plant_beta_rate(d.plant, xf, fc.input), h);
   }
   return r;
 }
@@ -440,14 +424,15 @@ RunResult run_avoidance(const control::Gains& g, const UncertaintyBox& box, cons
   const vehicle::Integrator plant(d.plant);
   control::BoundedNoise leader_noise(noise_seed);
 
-  // Initial condition: the leader on its lane at u_d. The follower at
-  // lateral + y1 from the lane, as far behind the leader as makes its
-  // distance s* + ds (abeam if that is shorter than the lateral offset), its
-  // target s1 behind it on the detour; heading psi, surge the leader's speed
-  // + du (du is u - u_l here, as in the avoidance model: the law's own du is
-  // against its target's speed u_l + gamma ds), yaw rate from dr. The
-  // target's pace and the held force are controller internals at their
-  // natural start (the avoider's first call).
+  // Initial condition in the certificate's coordinates (avoidance_model:
+  // path following's on a straight detour, plus ds): the leader on its lane
+  // at u_d. The follower at lateral + y1 from the lane, as far behind the
+  // leader as makes its distance s* + ds (abeam if that is shorter than the
+  // lateral offset), its target s1 behind it on the detour; sway v, heading
+  // psi - v / V, surge u_d + du (du is u - u_d here: the law's own du is
+  // against its target's speed u_l + gamma ds), yaw rate from dr and v,
+  // the kept beta' from beta_step, as in path following.
+  const double q_r = model.m_ur() / model.m_v(), q_v = -model.Y_uv / model.m_v();
   vehicle::State xl = on_path(lane, leader_s0, d.speed, model), xf;
   double target_s0 = 0;
   {
@@ -457,26 +442,22 @@ RunResult run_avoidance(const control::Gains& g, const UncertaintyBox& box, cons
     xf.x = xl.x - behind;
     xf.y = y;
     target_s0 = xf.x - initial(d, cert, "s1");  // the detour starts at x = 0
-    xf.psi = initial(d, cert, "psi");
-    xf.u = xl.u + initial(d, cert, "du");
-    // The avoider's first target speed (the leader's plus the distance term).
-    const double ds = std::hypot(xl.x - xf.x, xl.y - xf.y) - slot.distance;
-    const double target_speed = std::clamp(xl.u + g.gathering.speed_gain * ds, 0.5 * xl.u,
-                                           xl.u + g.gathering.max_extra_speed);
-    xf.r = rate_for(initial(d, cert, "dr"), 0.0, target_speed, model);
+    xf.v = initial(d, cert, "v");
+    xf.psi = initial(d, cert, "psi") - xf.v / box.speed.mid();
+    xf.u = d.speed + initial(d, cert, "du");
+    xf.r = (initial(d, cert, "dr") + q_v * xf.v) / (1 - q_r);
   }
   control::FormationAvoider avoider(model, g, &detour, target_s0, slot.distance);
+  avoider.resume(vehicle::d_u(model, xf.u, xf.v), -q_r * xf.r - q_v * xf.v - initial(d, cert, "beta_step"));
 
-  // FormationAvoider reads true states (no error argument): the measurement
-  // errors enter as a navigation error of the follower's state (position
-  // along / across its path by s1 / y1, heading psi, surge du, yaw rate dr)
-  // and as a distance error (the leader's measured position moved along the
-  // line of sight so that the measured distance is off by exactly +-bound).
+  // The measurement errors: the path-following errors of the follower's law
+  // (as in path following), and a distance error (the leader's measured
+  // position moved along the line of sight so that the measured distance is
+  // off by exactly +-bound).
   control::PathErrors last{initial(d, cert, "s1"), initial(d, cert, "y1"), initial(d, cert, "psi"),
                            initial(d, cert, "du"), initial(d, cert, "dr")};
   double last_ds = initial(d, cert, "ds");
-  double last_force = 0;
-  BetaEstimate estimate;
+  double last_force = vehicle::d_u(model, xf.u, xf.v);
   RunResult r;
   const std::uint64_t periods = period_count(o.duration, h);
   for (std::uint64_t k = 0; k < periods; ++k) {
@@ -485,45 +466,42 @@ RunResult run_avoidance(const control::Gains& g, const UncertaintyBox& box, cons
     // Hiding uses the true errors of the last sample (the avoider computes
     // the target speed of this one inside).
     const double alt = (k & 1) ? -1.0 : 1.0;
-    vehicle::State xm = xf;
-    xm.x += adversarial(d, kS1, mb.s1, last.s1, alt);  // the detour runs along +x
-    xm.y += adversarial(d, kY1, mb.y1, last.y1, alt);
-    xm.psi += adversarial(d, kPsi, mb.psi, last.psi, alt);
-    xm.u += adversarial(d, kDu, mb.du, last.du, alt);
-    xm.r += adversarial(d, kDr, mb.dr, last.dr, alt);
+    control::PathErrors n;
+    n.s1 = adversarial(d, kS1, mb.s1, last.s1, alt);
+    n.y1 = adversarial(d, kY1, mb.y1, last.y1, alt);
+    n.psi = adversarial(d, kPsi, mb.psi, last.psi, alt);
+    n.du = adversarial(d, kDu, mb.du, last.du, alt);
+    n.dr = adversarial(d, kDr, mb.dr, last.dr, alt);
     const double s_true = std::hypot(xl.x - xf.x, xl.y - xf.y);
     const double nd = adversarial(d, kDistance, mb.distance, last_ds, alt);
     vehicle::State lm = xl;
     {
-      const double dx = xl.x - xm.x, dy = xl.y - xm.y, dm = std::hypot(dx, dy);
+      const double dx = xl.x - xf.x, dy = xl.y - xf.y, dm = std::hypot(dx, dy);
       if (dm > 1e-9) {
-        lm.x = xm.x + (s_true + nd) * dx / dm;
-        lm.y = xm.y + (s_true + nd) * dy / dm;
+        lm.x = xf.x + (s_true + nd) * dx / dm;
+        lm.y = xf.y + (s_true + nd) * dy / dm;
       }
     }
     const bool at_end = avoider.done();
     const double target_s = avoider.law().target_s();
-    double model_beta_rate = 0;  // what the avoider's law computes from the measured state
-    (void)control::path_errors(model, detour, xm, target_s, 0.0, last_force, &model_beta_rate);
-    const double beta_ddot_hat = estimate.next(model_beta_rate, h);
     const double leader_speed = std::hypot(xl.u, xl.v);
-    const control::Command c = avoider.update(lm, xm, leader_speed);
+    const control::Command c = avoider.update(lm, xf, leader_speed, n);
     const double target_speed = at_end ? 0.0 : avoider.law().nominal_speed();
     last = control::path_errors(model, detour, xf, target_s, target_speed, last_force);
-    last.du = xf.u - leader_speed;
     last_ds = s_true - slot.distance;
     last_force = c.input.F;
     if (t >= o.settle && !at_end) {
       r.see(0, last.s1);
-      r.see(1, last.du);
+      r.see(1, xf.u - d.speed);
       r.see(2, last_ds);
       r.see(3, last.y1);
       r.see(4, last.psi);
       r.see(5, last.dr);
+      r.see(6, xf.v);
     }
     ++r.periods;
     r.saturated += c.saturated;
-    if (!advance_pair(r, d.plant, plant, leader_plant, xf, xl, c.input, lc.input, h, beta_ddot_hat)) break;
+    if (!advance_pair(r, d.plant, plant, leader_plant, xf, xl, c.input, lc.input, h)) break;
   }
   return r;
 }
@@ -626,7 +604,7 @@ RunResult run_gathering(const control::Gains& g, const UncertaintyBox& box, cons
     const control::Command c = gatherer.update(xl, xm, std::hypot(xl.u, xl.v));
     ++r.periods;
     r.saturated += c.saturated;
-    if (!advance_pair(r, d.plant, plant, leader_plant, xf, xl, c.input, lc.input, h, NAN)) break;
+    if (!advance_pair(r, d.plant, plant, leader_plant, xf, xl, c.input, lc.input, h)) break;
   }
   return r;
 }
@@ -635,7 +613,7 @@ std::vector<std::string> reported_states(Law law) {
   switch (law) {
     case Law::path_following: return {"s1", "du", "y1", "psi", "dr", "v"};
     case Law::formation: return {"ds", "dtheta"};
-    case Law::avoidance: return {"s1", "du", "ds", "y1", "psi", "dr"};
+    case Law::avoidance: return {"s1", "du", "ds", "y1", "psi", "dr", "v"};
     case Law::gathering: return {};
   }
   return {};
@@ -670,12 +648,11 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
     rep.variables.push_back({n, 0.0, cert.bound(n)});
   }
   if (law == Law::gathering) rep.variables.push_back({"periods", 0.0, double(cert.periods)});
-  // Path following has the sway in its state: it assumes nothing about the side-slip.
-  if (law != Law::path_following) {
+  // Path following and avoidance have the sway in their states: they assume
+  // nothing about the side-slip.
+  if (law == Law::formation || law == Law::gathering) {
     rep.assumptions.push_back({"beta_rate", 0.0, box.side_slip_rate});
     rep.assumptions.push_back({"beta_acceleration", 0.0, box.side_slip_acceleration});
-    if (law == Law::avoidance)
-      rep.assumptions.push_back({"beta_estimate_error", 0.0, box.side_slip_estimate_error});
   }
   // The largest value over the runs, the run it came from, the runs above the bound.
   auto gather = [](VariableReport& v, double value, int run) {

@@ -71,10 +71,10 @@ struct VerifyReport {
   int unreached = 0;
   // The side-slip bounds the certificates assume and do not prove
   // (box.side_slip_*), measured on the plant over whole runs, transients
-  // included: beta_rate |beta'|, beta_acceleration |beta''| (the change of
-  // beta' over each period), and for the path-following laws (path
-  // following, avoidance) beta_estimate_error |beta'' - the feedforward's
-  // estimate of it|. Not counted in `exceedances`.
+  // included, for formation keeping and gathering (path following and
+  // avoidance have the sway in their states): beta_rate |beta'|,
+  // beta_acceleration |beta''| (the change of beta' over each period). Not
+  // counted in `exceedances`.
   std::vector<VariableReport> assumptions;
   int assumption_violations = 0;  // (run, assumption) pairs above the assumed bound
   bool passed() const { return exceedances == 0; }

@@ -51,14 +51,14 @@ LawCertificate hand_made(Law law, const std::vector<std::string>& states, const 
 
 const std::vector<std::string> kPathStates = {"s1", "du", "y1", "psi", "dr", "v", "beta_step"};
 const std::vector<std::string> kFormationStates = {"ds", "dV", "dtheta", "dpsi", "r", "F", "G", "z_s", "z_theta"};
-const std::vector<std::string> kAvoidanceStates = {"s1", "du", "ds", "y1", "psi", "dr"};
+const std::vector<std::string> kAvoidanceStates = {"s1", "du", "y1", "psi", "dr", "v", "beta_step", "ds"};
 const std::vector<std::string> kGatheringStates = {"du", "chi", "r"};
 
 // Initial errors on the edge of the hand-made absorbing sets (the formation's
 // F, G, z_s, z_theta are controller internals: verify starts them at zero).
 const std::vector<double> kPathStart = {2, 0.2, 2, 0.1, 0.01, 0.05, 0.002};
 const std::vector<double> kFormationStart = {1, 0.1, 0.05, 0.05, 0.01, 10, 10, 0.1, 0.1};
-const std::vector<double> kAvoidanceStart = {1, 0.1, 1, 1, 0.05, 0.01};
+const std::vector<double> kAvoidanceStart = {1, 0.1, 1, 0.05, 0.01, 0.05, 0.002, 1};
 const std::vector<double> kGatheringStart = {0.05, 0.05, 0.01};
 
 // The four laws with the bounds `scale` times the generous ones below (large
@@ -73,7 +73,7 @@ std::vector<LawCertificate> certificates(double scale, int periods) {
       hand_made(Law::path_following, kPathStates, kPathStart, times({1, 0.1, 1.5, 0.05, 0.01, 0.1, 0.05})),
       hand_made(Law::formation, kFormationStates, kFormationStart,
                 times({1.5, 1, 0.15, 1, 1, 1e3, 1e3, 1, 1})),
-      hand_made(Law::avoidance, kAvoidanceStates, kAvoidanceStart, times({1, 0.1, 1, 0.5, 0.02, 0.01})),
+      hand_made(Law::avoidance, kAvoidanceStates, kAvoidanceStart, times({1, 0.1, 0.5, 0.02, 0.01, 0.1, 0.05, 1})),
       hand_made(Law::gathering, kGatheringStates, kGatheringStart, times({1, 1, 1}), periods),
   };
 }
@@ -194,18 +194,15 @@ TEST(Verify, GenerousBoundsPass) {
     EXPECT_EQ(r.runs, o.runs);
     for (const VariableReport& v : r.variables) EXPECT_GT(v.observed, 0) << v.name;
     // The side-slip assumptions are measured (not part of the exceedances):
-    // beta' and beta'' for the laws that assume them, the feedforward's
-    // beta'' error for avoidance; path following has the sway in its state
-    // and assumes nothing.
-    const std::size_t expected = cert.law == Law::path_following ? 0u : cert.law == Law::avoidance ? 3u : 2u;
+    // beta' and beta'' for the laws that assume them; path following and
+    // avoidance have the sway in their states and assume nothing.
+    const bool sway_state = cert.law == Law::path_following || cert.law == Law::avoidance;
+    const std::size_t expected = sway_state ? 0u : 2u;
     ASSERT_EQ(r.assumptions.size(), expected);
     if (expected > 0) {
       EXPECT_EQ(r.assumptions[0].name, "beta_rate");
       EXPECT_EQ(r.assumptions[0].certified, box.side_slip_rate);
       EXPECT_EQ(r.assumptions[1].name, "beta_acceleration");
-    }
-    if (expected == 3) {
-      EXPECT_EQ(r.assumptions[2].name, "beta_estimate_error");
     }
     for (const VariableReport& v : r.assumptions) {
       EXPECT_GT(v.observed, 0) << v.name;

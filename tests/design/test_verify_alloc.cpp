@@ -43,7 +43,7 @@ TEST(VerifyAllocation, AllocationsDoNotGrowWithTheDuration) {
       identity_certificate(Law::path_following, {"s1", "du", "y1", "psi", "dr", "v", "beta_step"}, 0.1, 0),
       identity_certificate(Law::formation, {"ds", "dV", "dtheta", "dpsi", "r", "F", "G", "z_s", "z_theta"}, 0.01,
                            0),
-      identity_certificate(Law::avoidance, {"s1", "du", "ds", "y1", "psi", "dr"}, 0.1, 0),
+      identity_certificate(Law::avoidance, {"s1", "du", "y1", "psi", "dr", "v", "beta_step", "ds"}, 0.1, 0),
       // Gathering stops on arrival: a start far outside reach keeps it going
       // for the whole horizon, max(duration / h, periods + 1).
       identity_certificate(Law::gathering, {"du", "chi", "r"}, 0.01, 0),
