@@ -1,0 +1,109 @@
+// The path-following model against the plant it stands for. From random
+// errors inside (half) the shipped certificate's bounds, one period of the
+// law and the nonlinear vehicle on a straight lane lands where the model's
+// linear part says, within the model's own remainder bound: a brute-force
+// check of A (its signs, the sway coupling, the feedforward's memory) and of
+// the remainder's coverage, at the nominal vehicle and at box corners.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "control/gains.h"
+#include "control/path_following.h"
+#include "design/laws.h"
+#include "guidance/path.h"
+#include "vehicle/integrator.h"
+#include "vehicle/params_io.h"
+
+namespace shoal::design {
+namespace {
+
+const std::string kRoot = SHOAL_SOURCE_DIR;
+
+// Certificate coordinates (path_following_model) of a vehicle state on a
+// straight lane along +x, for a law whose target is at s and whose kept
+// beta' is `kept` (c = 0: no steady-turn offset).
+Eigen::VectorXd coordinates(const vehicle::Params& model, const guidance::Path& lane, const vehicle::State& x,
+                            double s, double V, double V_center, double kept) {
+  const double q_r = model.m_ur() / model.m_v(), q_v = -model.Y_uv / model.m_v();
+  const control::PathErrors e = control::path_errors(model, lane, x, s, V, 0.0);
+  Eigen::VectorXd out(7);
+  out << e.s1, x.u - V, e.y1, x.psi + x.v / V_center, (1 - q_r) * x.r - q_v * x.v, x.v,
+      -q_r * x.r - q_v * x.v - kept;
+  return out;
+}
+
+TEST(SwayModel, OnePeriodOfThePlantLiesWithinTheRemainderOfTheLinearPrediction) {
+  const control::Gains g = control::load_gains(kRoot + "/models/gains/mission.yaml");
+  const vehicle::Params nominal = vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml");
+  const UncertaintyBox box = load_uncertainty(kRoot + "/models/uncertainty/paper_auv_reduced.yaml", nominal);
+  const SampledModel m = path_following_model(g, box);
+  const LawCertificate cert = certify(m);
+  ASSERT_TRUE(cert.valid) << cert.reason;
+  const double V = g.nominal_speed, V_center = box.speed.mid(), h = g.h;
+  const double q_r = nominal.m_ur() / nominal.m_v(), q_v = -nominal.Y_uv / nominal.m_v();
+  const guidance::Path lane = guidance::Path::through({{0, 0}, {500, 0}, {1000, 0}});
+  const double s0 = 100;
+
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::VectorXd worst_ratio = Eigen::VectorXd::Zero(7), moved = Eigen::VectorXd::Zero(7),
+                  missed = Eigen::VectorXd::Zero(7);
+  for (std::uint64_t corner : {std::uint64_t{0}, std::uint64_t{0x1555}, std::uint64_t{0x0aaa}, ~std::uint64_t{0}}) {
+    const vehicle::Params plant = corner == 0 ? nominal : box.corner(corner);
+    const vehicle::Integrator integrator(plant);
+    // The model's map at this plant's input gains (the rest is in the remainder).
+    Eigen::MatrixXd A, E;
+    m.step({1 / plant.m_u(), 1 / plant.m_r(), V, 0.0}, A, E);
+    for (int draw = 0; draw < 100; ++draw) {
+      Eigen::VectorXd x0(7);
+      for (int i = 0; i < 7; ++i) x0(i) = 0.5 * cert.bounds(i) * unit(rng);
+      // The vehicle state with these coordinates, and the law resumed with
+      // the kept beta' they say (the held force: the feedforward, u' = 0).
+      vehicle::State x;
+      x.x = s0 + x0(0);
+      x.y = x0(2);
+      x.v = x0(5);
+      x.psi = x0(3) - x.v / V_center;
+      x.u = V + x0(1);
+      x.r = (x0(4) + q_v * x.v) / (1 - q_r);
+      const double kept = -q_r * x.r - q_v * x.v - x0(6);
+      control::PathFollower law(nominal, g, &lane, s0);
+      law.set_nominal_speed(V);
+      const double held = vehicle::d_u(nominal, x.u, x.v);
+      law.resume(held, kept);
+      ASSERT_LT((coordinates(nominal, lane, x, s0, V, V_center, kept) - x0).cwiseAbs().maxCoeff(), 1e-9);
+      // The law's beta' at this sample: what it keeps for the next.
+      double beta_rate = 0;
+      (void)control::path_errors(nominal, lane, x, s0, V, held, &beta_rate);
+      const control::Command c = law.update(x, {});
+      const vehicle::State x1 = integrator.advance(x, c.input, h);
+      const Eigen::VectorXd got = coordinates(nominal, lane, x1, law.target_s(), V, V_center, beta_rate);
+      const Eigen::VectorXd off = (got - A * x0).cwiseAbs();
+      const Eigen::VectorXd w = m.remainder(x0.cwiseAbs());
+      ASSERT_TRUE(w.allFinite());
+      for (int i = 0; i < 7; ++i) {
+        EXPECT_LE(off(i), w(i) + 1e-12) << m.states[static_cast<std::size_t>(i)] << " corner " << corner << " draw "
+                                        << draw;
+        worst_ratio(i) = std::max(worst_ratio(i), off(i) / std::max(w(i), 1e-300));
+      }
+      if (corner == 0) {  // at a corner the coefficients' mismatch is a real disturbance
+        moved += (got - x0).cwiseAbs();
+        missed += off;
+      }
+    }
+  }
+  // For the nominal plant the linear part carries the motion: what it
+  // misses (the nonlinear terms) is a small share of how far the errors
+  // move in a period.
+  for (int i = 0; i < 7; ++i) EXPECT_LT(missed(i), 0.02 * moved(i)) << m.states[static_cast<std::size_t>(i)];
+  std::printf("observed / remainder bound, worst per state:");
+  for (int i = 0; i < 7; ++i) std::printf(" %s %.3f", m.states[static_cast<std::size_t>(i)].c_str(), worst_ratio(i));
+  std::printf("\nmissed / moved:");
+  for (int i = 0; i < 7; ++i) std::printf(" %.4f", missed(i) / moved(i));
+  std::printf("\n");
+}
+
+}  // namespace
+}  // namespace shoal::design
