@@ -91,7 +91,10 @@ struct Coefficients {
   }
   // The structure the model needs: sway and yaw damped, the law's beta'
   // from r not reversing the sign of dr (1 - q_r > 0), surge drag positive.
-  bool usable() const { return q_v.lo > 0 && q_vv.lo >= 0 && n_ur.lo > 0 && x_uu.lo > 0 && hat_q_r < 1; }
+  // m_ur > 0 too: the bounds take v_eq and q_r r as magnitudes.
+  bool usable() const {
+    return q_v.lo > 0 && q_vv.lo >= 0 && n_ur.lo > 0 && x_uu.lo > 0 && q_r.lo > 0 && hat_q_r >= 0 && hat_q_r < 1;
+  }
 };
 
 // Indices of z and of the held values in the continuous model: the force,
@@ -186,7 +189,11 @@ Linear center_model(const Coefficients& k, const control::PathFollowingGains& g,
   Z(kV, kRt) = -L.V * L.q_r, Z(kV, kV) = -L.V * L.q_v;
   Z(kRt, kGh) = L.a_r, Z(kRt, kRt) = -L.rho_r, Z(kRt, kRtK) = L.rho_r, Z(kRt, kV) = -L.rho_v, Z(kRt, kVK) = L.rho_v;
   const Eigen::MatrixXd Phi_all = (Z * h).exp();
+  // |Z| bounds the true plant's motion inside the period: the input gains
+  // at the box's top, and the Frenet frame's coupling c u_d (frozen in A).
   L.Z_abs = Z.cwiseAbs();
+  L.Z_abs(kDu, kF) = k.a_u.hi, L.Z_abs(kRt, kGh) = k.a_r.hi;
+  L.Z_abs(kS1, kY1) = L.Z_abs(kY1, kS1) = box.curvature * box.speed.hi;
   L.exp_abs = (L.Z_abs * h).exp();
   {
     Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(2 * kMoving, 2 * kMoving);
@@ -245,19 +252,20 @@ Linear center_model(const Coefficients& k, const control::PathFollowingGains& g,
   Eigen::MatrixXd Qx = Eigen::MatrixXd::Zero(nx, kMoving);
   Qx.topRows(kMoving) = Q;
   L.Q_abs = (S * Qx).cwiseAbs();
-  // The state-dependent errors' columns, with the distance row they move
-  // too (at geo's largest; the radius of a_u is small beside them and is
-  // taken at its top).
-  Eigen::MatrixXd E_full = L.E + (k.a_u.hi / L.a_u - 1) * L.E_force;
-  if (var.distance) {
-    E_full.row(xDs) = -box.avoidance_geometry.hi *
-                      (E_full.row(xS1) + h * var.gamma * Eigen::RowVectorXd::Unit(ni, nDistance));
-    L.to_distance = E_full.col(nDistance).cwiseAbs();
-  } else {
-    L.to_distance = Eigen::VectorXd::Zero(nx);
-  }
-  L.to_beta_rate = E_full.col(var.beta_rate()).cwiseAbs();
-  L.to_psi = E_full.col(var.psi_lin()).cwiseAbs();
+  // The state-dependent errors' columns, entry-wise largest over the input
+  // gains' vertices, with the distance row they move too (largest at geo's top).
+  Eigen::MatrixXd E_abs = Eigen::MatrixXd::Zero(nx, ni);
+  for (double au : {k.a_u.lo, k.a_u.hi})
+    for (double ar : {k.a_r.lo, k.a_r.hi}) {
+      Eigen::MatrixXd Ev = L.E + (au / L.a_u - 1) * L.E_force + (ar / L.a_r - 1) * L.E_torque;
+      if (var.distance)
+        Ev.row(xDs) = -box.avoidance_geometry.hi *
+                      (Ev.row(xS1) + h * var.gamma * Eigen::RowVectorXd::Unit(ni, nDistance));
+      E_abs = E_abs.cwiseMax(Ev.cwiseAbs());
+    }
+  L.to_distance = var.distance ? Eigen::VectorXd(E_abs.col(nDistance)) : Eigen::VectorXd::Zero(nx);
+  L.to_beta_rate = E_abs.col(var.beta_rate());
+  L.to_psi = E_abs.col(var.psi_lin());
   return L;
 }
 
@@ -279,6 +287,9 @@ Linearization linearization(const Coefficients& co, const UncertaintyBox& box, d
   out.psi = std::pow(v / u_lo, 3) / 3 + std::pow(v_eq / box.speed.lo, 3) / 3 + v * du / (u_lo * box.speed.lo) +
             dv * dV / (box.speed.lo * V);
   // u' from the force the law held before and the drag it cancels now.
+  // This uses the last period's force and states, so it needs |e_k-1| <=
+  // e too: true along the invariance induction, and at the first sample of
+  // a run resumed with the feedforward as its held force (verify).
   const double u_dot = (F + 4 * co.hat_x_uu * u_hi * du + 4 * co.hat_x_vv * v * dv) / co.hat_m_u;
   out.beta_rate = co.hat_q_vv * v * v / u_lo + (co.hat_q_r * r_abs + co.hat_q_v * v) * v * v / (u_lo * u_lo) +
                   v * u_dot / (u_lo * u_lo);
@@ -288,7 +299,8 @@ Linearization linearization(const Coefficients& co, const UncertaintyBox& box, d
 // For avoidance: the leader's errors (its certificate) and how fast its
 // speed error moves.
 struct LeaderTerms {
-  double du = 0, psi = 0, y1 = 0, du_rate = 0;
+  double du = 0, psi = 0, y1 = 0, v = 0, du_rate = 0;
+  double psi_rate = 0;  // its course error's rate bound (the law's dr)
 };
 
 // Avoidance: ds is the distance error's part through the along-lane offset
@@ -362,9 +374,14 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
   m.torque_sat = g.saturation.torque;
   m.limits = {{xS1, k.s1_limit - n.s1}, {xY1, k.y1_limit - n.y1}};
   if (var.distance) {
-    // Inside the set: k6's saturation at ds_limit and the target's speed clamp inactive.
-    const double clamp = (g.gathering.max_extra_speed - leader.du) / std::max(var.gamma, 1e-9);
-    m.limits.push_back({xDs, std::min(k.ds_limit, clamp) - n.distance});
+    // Inside the set: k6's saturation at ds_limit and the target's speed
+    // clamps inactive (at most max_extra_speed above the leader, at least
+    // half its speed, never above the vehicle's top speed).
+    const double gamma = std::max(var.gamma, 1e-9);
+    const double upper = (g.gathering.max_extra_speed - leader.du) / gamma;
+    const double lower = 0.5 * (box.speed.lo - leader.du) / gamma;
+    const double top = (box.nominal.max_speed - box.speed.hi - leader.du) / gamma;
+    m.limits.push_back({xDs, std::min({k.ds_limit, upper, lower, top}) - n.distance});
   }
   m.subsystems = var.distance ? std::vector<int>{2, 5, 1} : std::vector<int>{2, 5};
   // The curvature (path following): constant along each arc of a path.
@@ -390,11 +407,11 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
     const Linearization d = linearization(co, box, L.V, force(e), e);
     return Eigen::Vector2d(std::abs(k_ds) * lateral(e), std::abs(k.k4) * d.psi + std::abs(k.k5) * d.beta_rate);
   };
-  m.output_slack = [co, L, box, force, lateral, var, nx](const Eigen::VectorXd& e) {
+  m.output_slack = [co, L, box, force, lateral, var, nx, noise](const Eigen::VectorXd& e) {
     const Linearization d = linearization(co, box, L.V, force(e), e);
     Eigen::VectorXd out = Eigen::VectorXd::Zero(nx);
     out(xPsi) = d.psi;
-    out(xDr) = d.beta_rate;  // the law's dr also carries the constant: its bound is in the noise
+    out(xDr) = d.beta_rate + noise(nCurvature);  // the law's dr also carries the constant
     if (var.distance) out(xDs) = lateral(e);
     return out;
   };
@@ -412,8 +429,8 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
     if (u_lo < control::kSlipFadeTo) return bad;
     const double F = force(e);
     const Linearization d = linearization(co, box, V, F, e);
-    // The law's top-speed clamp must stay inactive.
-    if (F > co.hat_m_u * (max_speed - u_hi) / h) return bad;
+    // The law's top-speed clamp (and, on a detour, its forward-only clamp) must stay inactive.
+    if (F > co.hat_m_u * (max_speed - u_hi) / h || F > co.hat_m_u * u_lo / h) return bad;
     const double G = std::min(sat.torque, std::abs(k.k3) * (e(xY1) + noise(nY1)) +
                                               std::abs(k.k4) * (e(xPsi) + noise(nPsi) + d.psi) +
                                               std::abs(k.k5) * (e(xDr) + noise(nDr) + noise(nCurvature) + d.beta_rate));
@@ -427,25 +444,30 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
     Eigen::VectorXd z0 = Eigen::VectorXd::Zero(kZ);
     z0 << e(xS1), du, e(xY1), pe, v, rt, F, G_h, du, rt, v, ts;
     const Eigen::VectorXd free_env = L.exp_abs * z0, free_moved = free_env - z0;
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(kMoving), env, moved;
+    Eigen::VectorXd env, moved;
     double psi = 0;
-    bool settled = false;
-    for (int it = 0; it < 200 && !settled; ++it) {
+    // The rates w' = R(w) for rates w inside the period; false outside the
+    // region the bounds assume.
+    auto rates = [&](const Eigen::VectorXd& w, Eigen::VectorXd& next) {
       const Eigen::VectorXd spread = L.int_abs * w;
       env = free_env.head(kMoving) + spread;
       moved = free_moved.head(kMoving) + spread;
       const double ui_lo = box.speed.lo - env(kDu), ui_hi = box.speed.hi + env(kDu);
-      if (ui_lo < control::kSlipFadeTo) return bad;
+      if (ui_lo < control::kSlipFadeTo) return false;
       const double dvi = env(kV), vi = dvi + v_eq, ri = env(kRt) + cV;  // vi, ri: |v|, |r|
       // The Frenet heading error, side-slip included: pe + atan(v / u) - atan(v_eq / u_d).
       psi = env(kPe) + dvi / ui_lo + v_eq * env(kDu) / (ui_lo * box.speed.lo);
-      if (psi > 0.5) return bad;  // the small-angle bounds below assume it
+      if (psi > 0.5) return false;  // the small-angle bounds below assume it
       const double vt = std::hypot(ui_hi, vi);
       const Interval u{ui_lo, ui_hi}, u2{2 * ui_lo, 2 * ui_hi};
-      Eigen::VectorXd next(kMoving);
+      next.resize(kMoving);
       next(kS1) = vi * vi / (2 * ui_lo) + vt * psi * psi / 2 + cV * moved(kY1);
-      // Avoidance: the target's pace is the leader's progress along the lane, u_l cos(its course error).
-      if (var.distance) next(kS1) += (box.speed.hi + leader.du) * leader.psi * leader.psi / 2;
+      // Avoidance: the target's pace is the leader's progress along the lane,
+      // hypot(u_l, v_l) cos(its course error), against u_l.
+      if (var.distance) {
+        const double psi_l = leader.psi + h * leader.psi_rate, u_l = box.speed.hi + leader.du;
+        next(kS1) += u_l * psi_l * psi_l / 2 + leader.v * leader.v / (2 * (box.speed.lo - leader.du));
+      }
       next(kDu) = co.a_u.hi * (co.dX_uu * ui_hi * ui_hi + co.dX_vv * vi * vi) +
                   deviation(product(product(co.a_u, co.x_uu), u2), L.kappa_u) * moved(kDu) +
                   co.a_u.hi * magnitude(co.x_vv) * 2 * vi * moved(kV);
@@ -463,11 +485,21 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
                   co.a_r.hi * magnitude(co.n_ur) * ri * moved(kDu) +
                   deviation(product(product(co.a_r, co.n_uv), u), L.rho_v) * moved(kV) +
                   co.a_r.hi * magnitude(co.n_uv) * vi * moved(kDu) + co.a_r.hi * magnitude(co.n_vv) * 2 * vi * moved(kV);
-      if (!next.allFinite() || next.maxCoeff() > 1e6) return bad;
+      return next.allFinite() && next.maxCoeff() <= 1e6;
+    };
+    // The least fixed point from below, then a point just above it that R
+    // maps into itself: a verified bound, not only a limit.
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(kMoving), next;
+    bool settled = false;
+    for (int it = 0; it < 200 && !settled; ++it) {
+      if (!rates(w, next)) return bad;
       settled = (next - w).cwiseAbs().maxCoeff() <= 1e-14 * std::max(1e-6, next.maxCoeff());
       w = next;
     }
     if (!settled) return bad;
+    w = w * (1 + 1e-9) + Eigen::VectorXd::Constant(kMoving, 1e-18);
+    if (!rates(w, next) || (next.array() > w.array()).any()) return bad;
+    rates(w, next);  // env, moved and psi at the verified w
     Eigen::VectorXd out = Eigen::VectorXd::Zero(nx);
     const Eigen::VectorXd moved_by_w = L.int_abs * w;
     out = L.Q_abs * moved_by_w;
@@ -476,7 +508,10 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
       // leader's speed error moving inside the period; and u's own
       // remainder, which the exact ds row (through s1) does not see.
       const double ui_hi = box.speed.hi + env(kDu) + leader.du;
-      const double rate = ui_hi * (psi * psi + leader.psi * leader.psi) / 2 + geo_hi * leader.du_rate * h;
+      // (The along-lane speeds are v_t cos: the sways' v^2 / 2u too.)
+      const double psi_l = leader.psi + h * leader.psi_rate, vi = env(kV);
+      const double rate = ui_hi * (psi * psi + psi_l * psi_l) / 2 + vi * vi / (2 * (box.speed.lo - env(kDu))) +
+                          leader.v * leader.v / (2 * (box.speed.lo - leader.du)) + geo_hi * leader.du_rate * h;
       out(xDs) += h * rate + geo_hi * h * moved_by_w(kDu);
     }
     // The linearization errors act at the sample, like measurement errors.
@@ -504,12 +539,22 @@ SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box,
     lt.du = leader.bound("du");
     lt.psi = leader.bound("psi");
     lt.y1 = leader.bound("y1");
-    // The leader's speed error moves by its feedback force and drag mismatch.
+    lt.v = leader.bound("v");
+    lt.psi_rate = leader.bound("dr");
+    // The leader's speed error moves by its feedback force, the drag
+    // mismatch, and the drag's own change inside the period (against the
+    // feedforward held from the sample): u' <= a (F + mismatch + 4 |X_vv|
+    // v^2 + 2 |X_uu| u h u'), solved for u'.
     const Coefficients co(box);
     const double u = box.speed.hi + lt.du;
-    lt.du_rate = co.a_u.hi * (leader.force_share * g.saturation.force + co.dX_uu * u * u);
+    const double drag = co.a_u.hi * magnitude(co.x_uu) * 2 * u * g.h;
+    lt.du_rate = drag < 1 ? co.a_u.hi *
+                                (leader.force_share * g.saturation.force + co.dX_uu * u * u + co.dX_vv * lt.v * lt.v +
+                                 4 * magnitude(co.x_vv) * lt.v * lt.v) /
+                                (1 - drag)
+                          : kInf;
   } else {
-    lt.du = lt.psi = lt.y1 = kInf;
+    lt.du = lt.psi = lt.y1 = lt.v = lt.psi_rate = kInf;
   }
   return sway_model(g, straight, var, lt);
 }
