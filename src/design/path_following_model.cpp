@@ -144,6 +144,10 @@ struct Linear {
   // parameters, and the law's large feedforward keeps its correlation with
   // the state it is computed from.
   Eigen::MatrixXd A_force, E_force, A_torque, E_torque;
+  // Avoidance: the follower's cross-track error moves the distance the law
+  // measures by sight y1 (sight = L / s, the line of sight's sine, a box
+  // parameter of its own): A's part per unit sight, and its force share.
+  Eigen::MatrixXd A_sight, A_sight_force;
   // |E| columns of the two linearization errors and (avoidance) of the distance's error.
   Eigen::VectorXd to_beta_rate, to_psi, to_distance;
   Eigen::MatrixXd Q_abs;              // |z -> x| for the remainder (nx x kMoving, in the j coordinates)
@@ -152,6 +156,7 @@ struct Linear {
   void at(const std::vector<double>& p, double h, Eigen::MatrixXd& Ap, Eigen::MatrixXd& Ep) const {
     const double fu = p[0] / a_u - 1, fr = p[1] / a_r - 1;
     Ap = A + fu * A_force + fr * A_torque;
+    if (var.distance) Ap += p[4] * (A_sight + fu * A_sight_force);
     Ep = (E + fu * E_force + fr * E_torque).leftCols(var.noise());
     if (!var.distance) {
       // The Frenet frame's turn: s1' += c u_d y1, y1' -= c u_d s1, frozen over the period.
@@ -159,13 +164,15 @@ struct Linear {
       Ap(xY1, xS1) -= h * p[3] * p[2];
       return;
     }
-    // ds' = -geo (u - u_l) and s1' = u - u_l - gamma (ds_k + n_ds): the
-    // distance moves by -geo times s1's change plus h gamma (ds_k + n_ds),
-    // exactly, with s1's row at these parameters.
-    const double geo = p[3];
+    // ds' = -geo (u - u_l) and s1' = u - u_l - gamma (ds_k + n_ds + sight
+    // y1_k): the distance moves by -geo times s1's change plus h gamma (ds_k
+    // + n_ds + sight y1_k), exactly, with s1's row at these parameters.
+    // (The target's speed also has gamma sight y1.)
+    const double geo = p[3], sight = p[4];
     Ap.row(xDs) = Eigen::RowVectorXd::Unit(var.nx(), xDs) -
                   geo * (Ap.row(xS1) - Eigen::RowVectorXd::Unit(var.nx(), xS1) +
-                         h * var.gamma * Eigen::RowVectorXd::Unit(var.nx(), xDs));
+                         h * var.gamma * Eigen::RowVectorXd::Unit(var.nx(), xDs) +
+                         h * var.gamma * sight * Eigen::RowVectorXd::Unit(var.nx(), xY1));
     Ep.row(xDs) = -geo * (Ep.row(xS1) + h * var.gamma * Eigen::RowVectorXd::Unit(var.noise(), nDistance));
   }
 };
@@ -231,6 +238,12 @@ Linear center_model(const Coefficients& k, const control::PathFollowingGains& g,
     Ux(5, xDs) = var.gamma, Un(5, nLeader) = 1, Un(5, nDistance) = var.gamma;
   }
   const Eigen::MatrixXd Phi = Phi_all.topLeftCorner(kMoving, kMoving), Gam = Phi_all.block(0, kF, kMoving, kZ - kF);
+  // Per unit sight: k_ds y1 in the force, gamma y1 in the target's speed.
+  Eigen::MatrixXd Ux_sight = Eigen::MatrixXd::Zero(kZ - kF, nx);
+  if (var.distance) {
+    Ux_sight(0, xY1) = var.k6 - g.k2 * var.gamma;
+    Ux_sight(5, xY1) = var.gamma;
+  }
   L.A = Eigen::MatrixXd::Zero(nx, nx);
   L.E = Eigen::MatrixXd::Zero(nx, ni);
   L.A.topRows(kMoving) = Q * (Phi * P + Gam * Ux);
@@ -242,12 +255,15 @@ Linear center_model(const Coefficients& k, const control::PathFollowingGains& g,
   L.A_force.topRows(kMoving) = Q * Gam.col(0) * Ux.row(0);
   L.E_force.topRows(kMoving) = Q * Gam.col(0) * Un.row(0);
   L.A_torque.topRows(kMoving) = Q * Gam.col(1) * Ux.row(1);
+  L.A_sight = L.A_sight_force = Eigen::MatrixXd::Zero(nx, nx);
+  L.A_sight.topRows(kMoving) = Q * Gam * Ux_sight;
+  L.A_sight_force.topRows(kMoving) = Q * Gam.col(0) * Ux_sight.row(0);
   L.E_torque.topRows(kMoving) = Q * Gam.col(1) * Un.row(1);
   // m -> j = beta'(x) - m.
   Eigen::MatrixXd S = Eigen::MatrixXd::Identity(nx, nx);
   S.row(xJ) = beta_rate - Eigen::RowVectorXd::Unit(nx, xM);
   const Eigen::MatrixXd S_inv = S.inverse();
-  for (Eigen::MatrixXd* a : {&L.A, &L.A_force, &L.A_torque}) *a = S * *a * S_inv;
+  for (Eigen::MatrixXd* a : {&L.A, &L.A_force, &L.A_torque, &L.A_sight, &L.A_sight_force}) *a = S * *a * S_inv;
   for (Eigen::MatrixXd* e : {&L.E, &L.E_force, &L.E_torque}) *e = S * *e;
   Eigen::MatrixXd Qx = Eigen::MatrixXd::Zero(nx, kMoving);
   Qx.topRows(kMoving) = Q;
@@ -304,13 +320,14 @@ struct LeaderTerms {
 };
 
 // Avoidance: ds is the distance error's part through the along-lane offset
-// (ds' = -geo (u - u_l)); the lateral offset moves the measured distance by
-// at most sight (|y1| + |y1_l|) (the two vehicles' cross-track errors, both
-// bounded), and the distance's curvature in the offsets by their squares
-// over 2 s. A state-dependent error of the distance the law measures.
+// (ds' = -geo (u - u_l)); the follower's cross-track error adds sight y1
+// (in the linear part), the leader's at most sight |y1_l|, and the
+// distance's curvature in the offsets their squares over 2 s. What the
+// linear part leaves out is a state-dependent error of the distance the law
+// measures.
 double lateral_error(const Eigen::VectorXd& e, const LeaderTerms& leader, double sight, double geo_lo, double s_min) {
   const double lateral = e(xY1) + leader.y1, along = e(xDs) / geo_lo;
-  return sight * lateral + (along * along + lateral * lateral) / (2 * s_min);
+  return sight * leader.y1 + (along * along + lateral * lateral) / (2 * s_min);
 }
 
 // The model of path following (var.distance false) or avoidance in
@@ -350,9 +367,13 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
   }
   const Linear L = center_model(co, k, box, h, var);
   if (var.distance) {
-    m.param_names = {"a_u", "a_r", "speed", "geometry"};
-    m.params = {co.a_u, co.a_r, box.speed, box.avoidance_geometry};
-    m.nominal = {L.a_u, L.a_r, L.V, box.avoidance_geometry.mid()};
+    // geo and sight = sqrt(1 - geo^2) as two parameters (a box around the
+    // circle arc: every geometric pair is in it).
+    const Interval geo = box.avoidance_geometry;
+    const Interval sight{std::sqrt(1 - geo.hi * geo.hi), std::sqrt(1 - geo.lo * geo.lo)};
+    m.param_names = {"a_u", "a_r", "speed", "geometry", "sight"};
+    m.params = {co.a_u, co.a_r, box.speed, geo, sight};
+    m.nominal = {L.a_u, L.a_r, L.V, geo.mid(), std::sqrt(1 - geo.mid() * geo.mid())};
   } else {
     m.param_names = {"a_u", "a_r", "speed", "curvature"};
     m.params = {co.a_u, co.a_r, box.speed, {-box.curvature, box.curvature}};
@@ -385,7 +406,7 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
   }
   m.subsystems = var.distance ? std::vector<int>{2, 5, 1} : std::vector<int>{2, 5};
   // The curvature (path following): constant along each arc of a path.
-  m.cuts = {1, 1, 1, var.distance ? 1 : 9};
+  m.cuts = var.distance ? std::vector<int>{1, 1, 1, 1, 1} : std::vector<int>{1, 1, 1, 9};
   // The sway's slow mode (0.3 1/s) and the feedforward's memory make the
   // powers of A transient for long: lifted steps of 100 periods and more
   // keep |A^N| small, so the set at the lifted steps is close to the offset.
@@ -400,12 +421,16 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
   auto lateral = [var, leader, sight, geo_lo, s_min](const Eigen::VectorXd& e) {
     return var.distance ? lateral_error(e, leader, sight, geo_lo, s_min) : 0.0;
   };
-  auto force = [sat, f_row, f_noise, noise, lateral, k_ds](const Eigen::VectorXd& e) {
-    return std::min(sat.force, f_row.dot(e) + f_noise.dot(noise) + std::abs(k_ds) * lateral(e));
+  const double sight_y1 = var.distance ? sight : 0.0;  // the largest sight on the follower's y1
+  auto force = [sat, f_row, f_noise, noise, lateral, k_ds, sight_y1](const Eigen::VectorXd& e) {
+    return std::min(sat.force,
+                    f_row.dot(e) + f_noise.dot(noise) + std::abs(k_ds) * (sight_y1 * e(xY1) + lateral(e)));
   };
-  m.feedback_slack = [co, L, box, k, force, lateral, k_ds](const Eigen::VectorXd& e) {
+  m.feedback_slack = [co, L, box, k, force, lateral, k_ds, sight_y1](const Eigen::VectorXd& e) {
     const Linearization d = linearization(co, box, L.V, force(e), e);
-    return Eigen::Vector2d(std::abs(k_ds) * lateral(e), std::abs(k.k4) * d.psi + std::abs(k.k5) * d.beta_rate);
+    // (The force row leaves sight y1 out: its coefficient is a parameter.)
+    return Eigen::Vector2d(std::abs(k_ds) * (sight_y1 * e(xY1) + lateral(e)),
+                           std::abs(k.k4) * d.psi + std::abs(k.k5) * d.beta_rate);
   };
   m.output_slack = [co, L, box, force, lateral, var, nx, noise](const Eigen::VectorXd& e) {
     const Linearization d = linearization(co, box, L.V, force(e), e);
@@ -415,7 +440,7 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
     if (var.distance) out(xDs) = lateral(e);
     return out;
   };
-  m.remainder = [co, L, box, h, k, sat, noise, max_speed, force, lateral, var, leader, geo_hi,
+  m.remainder = [co, L, box, h, k, sat, noise, max_speed, force, lateral, var, leader, geo_hi, sight_y1,
                  nx](const Eigen::VectorXd& e) -> Eigen::VectorXd {
     const Eigen::VectorXd bad = Eigen::VectorXd::Constant(nx, kInf);
     const double V = L.V, cV = box.curvature * box.speed.hi, dV = deviation(box.speed, V);
@@ -437,7 +462,8 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
     const double beta_ddot = (e(xJ) + d.beta_rate) / h;
     const double G_h = G + co.hat_m_r * beta_ddot;
     const double ds_error = lateral(e);
-    const double ts = var.distance ? leader.du + var.gamma * (e(xDs) + noise(nDistance) + ds_error) : 0.0;
+    const double ts =
+        var.distance ? leader.du + var.gamma * (e(xDs) + noise(nDistance) + sight_y1 * e(xY1) + ds_error) : 0.0;
 
     // Inside the period: absolute bounds of z (env) and of its change (moved),
     // a monotone fixed point with the rates w.

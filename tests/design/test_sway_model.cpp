@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "control/avoidance.h"
 #include "control/gains.h"
 #include "control/path_following.h"
 #include "design/laws.h"
@@ -32,6 +33,21 @@ Eigen::VectorXd coordinates(const vehicle::Params& model, const guidance::Path& 
   out << e.s1, x.u - V, e.y1, x.psi + x.v / V_center, (1 - q_r) * x.r - q_v * x.v, x.v,
       -q_r * x.r - q_v * x.v - kept;
   return out;
+}
+
+// The linear part carries the motion: what it misses (the nonlinear terms)
+// is a small share of how far the errors move in a period. Prints the
+// figures next to the worst observed / remainder ratios.
+void expect_linear_part_carries_the_motion(const std::string& law, const std::vector<std::string>& states,
+                                           const Eigen::VectorXd& worst_ratio, const Eigen::VectorXd& missed,
+                                           const Eigen::VectorXd& moved) {
+  const auto n = static_cast<Eigen::Index>(states.size());
+  for (Eigen::Index i = 0; i < n; ++i) EXPECT_LT(missed(i), 0.02 * moved(i)) << law << " " << states[std::size_t(i)];
+  std::printf("%s, observed / remainder bound, worst per state:", law.c_str());
+  for (Eigen::Index i = 0; i < n; ++i) std::printf(" %s %.3f", states[std::size_t(i)].c_str(), worst_ratio(i));
+  std::printf("\n%s, missed / moved:", law.c_str());
+  for (Eigen::Index i = 0; i < n; ++i) std::printf(" %.4f", missed(i) / moved(i));
+  std::printf("\n");
 }
 
 TEST(SwayModel, OnePeriodOfThePlantLiesWithinTheRemainderOfTheLinearPrediction) {
@@ -94,15 +110,81 @@ TEST(SwayModel, OnePeriodOfThePlantLiesWithinTheRemainderOfTheLinearPrediction) 
       }
     }
   }
-  // For the nominal plant the linear part carries the motion: what it
-  // misses (the nonlinear terms) is a small share of how far the errors
-  // move in a period.
-  for (int i = 0; i < 7; ++i) EXPECT_LT(missed(i), 0.02 * moved(i)) << m.states[static_cast<std::size_t>(i)];
-  std::printf("observed / remainder bound, worst per state:");
-  for (int i = 0; i < 7; ++i) std::printf(" %s %.3f", m.states[static_cast<std::size_t>(i)].c_str(), worst_ratio(i));
-  std::printf("\nmissed / moved:");
-  for (int i = 0; i < 7; ++i) std::printf(" %.4f", missed(i) / moved(i));
-  std::printf("\n");
+  // (For the nominal plant only: at a corner the coefficients' mismatch is a real disturbance.)
+  expect_linear_part_carries_the_motion("path following", m.states, worst_ratio, missed, moved);
+}
+
+
+// The same for avoidance in formation on a straight detour 10 m beside the
+// leader's lane, the leader running straight at u_d (its errors zero, inside
+// what its certificate allows): the model's ds row (geo times s1's change),
+// the target's pacing and k6 ds against one period of the avoider and the
+// plant. Avoidance does not certify, so the starts are drawn in hand-picked
+// bounds.
+TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction) {
+  const control::Gains g = control::load_gains(kRoot + "/models/gains/mission.yaml");
+  const vehicle::Params nominal = vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml");
+  const UncertaintyBox box = load_uncertainty(kRoot + "/models/uncertainty/paper_auv_reduced.yaml", nominal);
+  const LawCertificate leader = certify(path_following_model(g, box));
+  ASSERT_TRUE(leader.valid) << leader.reason;
+  const SampledModel m = avoidance_model(g, box, leader);
+  ASSERT_EQ(m.states.size(), 8u);
+  const double V = g.nominal_speed, V_center = box.speed.mid(), h = g.h;
+  const double q_r = nominal.m_ur() / nominal.m_v(), q_v = -nominal.Y_uv / nominal.m_v();
+  const control::Slot slot = control::Slot::left();
+  const double L0 = -slot.distance * std::sin(slot.bearing), s_star = slot.distance;  // 10 m abeam
+  const guidance::Path detour = guidance::Path::through({{0, L0}, {1000, L0}, {2000, L0}});
+  const vehicle::Integrator integrator(nominal);
+  auto along_part = [&](double along) { return std::hypot(along, L0) - s_star; };
+
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double pick[8] = {0.05, 0.005, 0.05, 0.005, 0.005, 0.005, 0.002, 0.1};
+  Eigen::VectorXd worst_ratio = Eigen::VectorXd::Zero(8), moved = Eigen::VectorXd::Zero(8),
+                  missed = Eigen::VectorXd::Zero(8);
+  for (int draw = 0; draw < 200; ++draw) {
+    Eigen::VectorXd x0(8);
+    for (int i = 0; i < 8; ++i) x0(i) = pick[i] * unit(rng);
+    vehicle::State xl;
+    xl.x = 300, xl.u = V;
+    const double along = std::sqrt(std::pow(s_star + x0(7), 2) - L0 * L0);
+    vehicle::State x;
+    x.x = xl.x - along;
+    x.y = L0 + x0(2);
+    x.v = x0(5);
+    x.psi = x0(3) - x.v / V_center;
+    x.u = V + x0(1);
+    x.r = (x0(4) + q_v * x.v) / (1 - q_r);
+    const double kept = -q_r * x.r - q_v * x.v - x0(6);
+    control::FormationAvoider avoider(nominal, g, &detour, x.x - x0(0), s_star);
+    const double held = vehicle::d_u(nominal, x.u, x.v);
+    avoider.resume(held, kept);
+    double beta_rate = 0;
+    (void)control::path_errors(nominal, detour, x, x.x - x0(0), V, held, &beta_rate);
+    const control::Command c = avoider.update(xl, x, V, {});
+    vehicle::Input leader_in;
+    leader_in.F = vehicle::d_u(nominal, xl.u, 0);
+    const vehicle::State xl1 = integrator.advance(xl, leader_in, h);
+    const vehicle::State x1 = integrator.advance(x, c.input, h);
+    const control::PathErrors e1 =
+        control::path_errors(nominal, detour, x1, avoider.law().target_s(), avoider.law().nominal_speed(), 0.0);
+    Eigen::VectorXd got(8);
+    got << e1.s1, x1.u - V, e1.y1, x1.psi + x1.v / V_center, (1 - q_r) * x1.r - q_v * x1.v, x1.v,
+        -q_r * x1.r - q_v * x1.v - beta_rate, along_part(xl1.x - x1.x);
+    // The model at this plant and this point's line of sight.
+    Eigen::MatrixXd A, E;
+    m.step({1 / nominal.m_u(), 1 / nominal.m_r(), V, along / (s_star + x0(7)), L0 / (s_star + x0(7))}, A, E);
+    const Eigen::VectorXd off = (got - A * x0).cwiseAbs();
+    const Eigen::VectorXd w = m.remainder(x0.cwiseAbs());
+    ASSERT_TRUE(w.allFinite());
+    for (int i = 0; i < 8; ++i) {
+      EXPECT_LE(off(i), w(i) + 1e-12) << m.states[static_cast<std::size_t>(i)] << " draw " << draw;
+      worst_ratio(i) = std::max(worst_ratio(i), off(i) / std::max(w(i), 1e-300));
+    }
+    moved += (got - x0).cwiseAbs();
+    missed += off;
+  }
+  expect_linear_part_carries_the_motion("avoidance", m.states, worst_ratio, missed, moved);
 }
 
 }  // namespace
