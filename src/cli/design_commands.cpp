@@ -149,7 +149,11 @@ void check_command(const DesignOptions& o) {
   ordered_json laws = ordered_json::array();
   for (const auto& r : results) {
     all = all && r.ok;
-    rep.line(fmt::format("{} {}", r.ok ? "OK  " : "FAIL", law_line(r.recomputed)) + (r.ok || r.recomputed.valid ? (r.ok ? "" : " -- " + r.why) : ""));
+    // Why it fails, when that is not already the recomputed certificate's own reason
+    // (a box that is not the certificate's, a bound above the stored one).
+    const bool own_reason = !r.recomputed.valid && r.why == r.recomputed.reason;
+    rep.line(fmt::format("{} {}", r.ok ? "OK  " : "FAIL", law_line(r.recomputed)) +
+             (r.ok || own_reason ? "" : " -- " + r.why));
     ordered_json j = law_json(r.recomputed);
     j["ok"] = r.ok;
     if (!r.ok) j["why"] = r.why;

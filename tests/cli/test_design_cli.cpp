@@ -91,3 +91,43 @@ TEST(DesignCli, VerifyPathFollowingHoldsFromTheEdgeOfTheSet) {
 }
 
 }  // namespace
+
+namespace {
+
+// A certificate edited by hand is caught: a bound made smaller than the
+// recomputation gives, or a box that is not the one it was made for.
+TEST(DesignCli, AnEditedCertificateDoesNotCheck) {
+  std::ifstream in(kShipped);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string flags = " --vehicle " + kRoot + "/models/vehicles/paper_auv.yaml --uncertainty " + kRoot +
+                            "/models/uncertainty/paper_auv_reduced.yaml";
+  {
+    const auto path = shoal::test::cli_scratch("unchanged.yaml");
+    std::ofstream(path) << text;
+    const auto r = run_shoal("design check " + path.string() + flags + " --json");
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j["laws"][0]["ok"].get<bool>()) << r.out;  // the copy itself checks
+  }
+  {
+    const std::string edited =
+        std::regex_replace(text, std::regex(R"(\n        y1: 0\.07[0-9]*)"), "\n        y1: 0.05", std::regex_constants::format_first_only);
+    ASSERT_NE(edited, text);
+    const auto path = shoal::test::cli_scratch("smaller_bound.yaml");
+    std::ofstream(path) << edited;
+    const auto r = run_shoal("design check " + path.string() + flags);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("FAIL path_following"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("bound on y1"), std::string::npos) << r.out;
+  }
+  {
+    // The same file checked against the example box (not the one it echoes).
+    const auto path = shoal::test::cli_scratch("unchanged.yaml");
+    const auto r = run_shoal("design check " + path.string() + " --vehicle " + kRoot +
+                             "/models/vehicles/paper_auv.yaml --uncertainty " + kRoot +
+                             "/models/uncertainty/paper_auv.yaml");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("differs from the uncertainty file"), std::string::npos) << r.out;
+  }
+}
+
+}  // namespace
