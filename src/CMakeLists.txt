@@ -62,6 +62,7 @@ add_library(shoal_design
   design/verify.cpp
   design/basis_search.cpp
   design/lifted.cpp
+  design/window.cpp
   design/synthesis.cpp
   design/certificate_io.cpp
 )

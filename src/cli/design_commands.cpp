@@ -52,7 +52,14 @@ ordered_json law_json(const ds::LawCertificate& c) {
   j["bounds"] = b;
   j["force_share"] = c.force_share;
   j["torque_share"] = c.torque_share;
-  if (c.law == ds::Law::gathering) j["periods"] = c.periods;
+  if (c.law == ds::Law::gathering || c.window) j["periods"] = c.periods;
+  if (c.window) {
+    j["window"] = true;
+    ordered_json t = ordered_json::object();
+    for (std::size_t i = 0; i < c.states.size() && static_cast<Eigen::Index>(i) < c.transient.size(); ++i)
+      t[c.states[i]] = c.transient(static_cast<Eigen::Index>(i));
+    j["transient"] = t;
+  }
   return j;
 }
 
@@ -64,6 +71,13 @@ std::string law_line(const ds::LawCertificate& c) {
   for (std::size_t i = 0; i < c.states.size(); ++i) s += fmt::format(" {} {:.4g}", c.states[i], c.bounds(static_cast<Eigen::Index>(i)));
   s += fmt::format("; feedback at most {:.0f} % / {:.0f} % of F_s / G_s", 100 * c.force_share, 100 * c.torque_share);
   if (c.law == ds::Law::gathering) s += fmt::format("; admissible set within {} periods", c.periods);
+  if (c.window) {
+    s += fmt::format("; window form: the bounds hold once {} consecutive samples are within them, reached within {} "
+                     "periods from the start set; meanwhile within:",
+                     c.lift + 1, c.periods);
+    for (std::size_t i = 0; i < c.states.size(); ++i)
+      s += fmt::format(" {} {:.4g}", c.states[i], c.transient(static_cast<Eigen::Index>(i)));
+  }
   if (std::any_of(c.cuts.begin(), c.cuts.end(), [](int k) { return k > 1; }))
     s += "; a union over parameter pieces: holds while the parameters stay in one piece (constant curvature)";
   return s;
@@ -200,9 +214,16 @@ void verify_command(const DesignOptions& o) {
                          ds::law_name(c.law), v.passed() ? "no bound exceeded" : "FAILED", v.exceedances, v.diverged,
                          100 * v.saturated_share,
                          assumptions_hold ? "" : "; the certificate's assumptions do NOT hold in these runs"));
+    if (c.window) {
+      rep.line(fmt::format("  window certificate: steady state from {:.0f} s (its entry time, {} periods), runs of "
+                           "{:.0f} s; the rows 'from t=0' are its transient bound",
+                           v.settle, c.periods, v.duration));
+      j["settle"] = v.settle;
+      j["duration"] = v.duration;
+    }
     ordered_json vars = ordered_json::array();
     for (const auto& x : v.variables) {
-      rep.line(fmt::format("  {:<8} observed {:<10.4g} certified {:<10.4g} observed/certified {:.3f}{}", x.name,
+      rep.line(fmt::format("  {:<16} observed {:<10.4g} certified {:<10.4g} observed/certified {:.3f}{}", x.name,
                            x.observed, x.certified, x.ratio(), x.exceeded() ? "  EXCEEDED" : ""));
       vars.push_back({{"name", x.name}, {"observed", x.observed}, {"certified", x.certified}, {"ratio", x.ratio()}});
     }

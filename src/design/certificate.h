@@ -45,9 +45,16 @@ struct LawCertificate {
   // The largest feedback magnitude on the absorbing set, measurement errors
   // included, as a share of its saturation level (< 1: saturation inactive).
   double force_share = 0, torque_share = 0;
-  // Gathering only: periods after which the comparison system is inside the
+  // Gathering: periods after which the comparison system is inside the
   // keeping law's admissible set, from the uncertainty file's initial set.
+  // Window certificates: periods until the window set is reached.
   int periods = 0;
+  // A window certificate (certify_window): `bounds` hold at every sample
+  // once the last lift + 1 samples have been within them; from the start
+  // set |e_0| <= absorbing, every sample is within `transient`, and the
+  // window holds after `periods` samples.
+  bool window = false;
+  Eigen::VectorXd transient;
   bool valid = false;
   std::string reason;  // why not valid
   // The bounds the measurement errors and held disturbances alone give

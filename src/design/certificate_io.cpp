@@ -103,7 +103,14 @@ void emit_law(YAML::Emitter& out, const LawCertificate& c) {
   out << YAML::EndMap;
   out << YAML::Key << "force_share" << YAML::Value << c.force_share;
   out << YAML::Key << "torque_share" << YAML::Value << c.torque_share;
-  if (c.law == Law::gathering) out << YAML::Key << "periods" << YAML::Value << c.periods;
+  if (c.law == Law::gathering || c.window) out << YAML::Key << "periods" << YAML::Value << c.periods;
+  if (c.window) {
+    out << YAML::Key << "window" << YAML::Value << true;
+    out << YAML::Key << "transient" << YAML::Value << YAML::BeginMap;
+    for (std::size_t i = 0; i < c.states.size() && static_cast<Eigen::Index>(i) < c.transient.size(); ++i)
+      out << YAML::Key << c.states[i] << YAML::Value << c.transient(static_cast<Eigen::Index>(i));
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
 }
 
@@ -230,7 +237,14 @@ LawCertificate read_law(control::KeyReader r, Law law) {
   }
   c.force_share = r.number("force_share", 0, 1e9);
   c.torque_share = r.number("torque_share", 0, 1e9);
-  if (law == Law::gathering) c.periods = static_cast<int>(r.number("periods", 0, 1e9));
+  c.window = r.has("window") && r.flag("window");
+  if (law == Law::gathering || c.window) c.periods = static_cast<int>(r.number("periods", 0, 1e9));
+  if (c.window) {
+    control::KeyReader t = r.child("transient");
+    c.transient = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index i = 0; i < n; ++i) c.transient(i) = t.number(c.states[static_cast<std::size_t>(i)], 0, 1e9);
+    t.done();
+  }
   r.done();
   return c;
 }
@@ -301,6 +315,7 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
   else if (stored->box_echo != box_echo(box))
     mismatch = "the box echoed in the certificate differs from the uncertainty file " + box.source;
   auto redo = [&](const SampledModel& m, const LawCertificate& s) {
+    if (s.window) return certify_window(m, s.lift, s.subdivisions);
     return s.lift > 1 ? certify_lifted(m, s.lift, s.subdivisions) : certify_with(m, s.T, s.blocks);
   };
   LawCertificate pf;
@@ -330,6 +345,8 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
       r.why = fmt::format("rho(M) = {:.6g}, stored {:.6g}", c.rho, s.rho);
     } else if (s.law == Law::gathering && c.periods > s.periods) {
       r.why = fmt::format("{} periods to the admissible set, stored {}", c.periods, s.periods);
+    } else if (s.window && c.periods > s.periods) {
+      r.why = fmt::format("{} periods to the window set, stored {}", c.periods, s.periods);
     } else {
       r.ok = true;
       for (Eigen::Index i = 0; i < c.bounds.size() && i < s.bounds.size(); ++i)
@@ -338,6 +355,19 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
           r.why = fmt::format("bound on {} is {:.6g}, stored {:.6g}", c.states[static_cast<std::size_t>(i)],
                               c.bounds(i), s.bounds(i));
           break;
+        }
+      for (Eigen::Index i = 0; r.ok && s.window && i < c.transient.size() && i < s.transient.size(); ++i)
+        if (!no_larger(c.transient(i), s.transient(i))) {
+          r.ok = false;
+          r.why = fmt::format("transient bound on {} is {:.6g}, stored {:.6g}", c.states[static_cast<std::size_t>(i)],
+                              c.transient(i), s.transient(i));
+        }
+      // A smaller start set would be a weaker claim than the one stored.
+      for (Eigen::Index i = 0; r.ok && s.window && i < c.absorbing.size() && i < s.absorbing.size(); ++i)
+        if (!no_larger(s.absorbing(i), c.absorbing(i))) {
+          r.ok = false;
+          r.why = fmt::format("start set on {} is {:.6g}, stored {:.6g}", c.states[static_cast<std::size_t>(i)],
+                              c.absorbing(i), s.absorbing(i));
         }
     }
     out.push_back(r);

@@ -186,7 +186,9 @@ bool lyapunov_basis(const Eigen::MatrixXd& A, const std::vector<int>& subsystems
 // scale of each state (invalid certificates last).
 double score(const LawCertificate& c) {
   if (!c.valid) return std::numeric_limits<double>::infinity();
-  return c.bounds.sum();
+  // A window certificate's bounds hold once it is entered, its transient
+  // from the start: both count (the others' bounds are both).
+  return c.window ? c.bounds.sum() + c.transient.sum() : 2 * c.bounds.sum();
 }
 
 }  // namespace
@@ -210,6 +212,7 @@ LawCertificate certify(const SampledModel& model) {
     for (const auto& b : structures) tries.push_back(search_basis(model, T, b, model.search_evaluations, 0.01));
   }
   for (int lift : model.lifts) tries.push_back(certify_lifted(model, lift, model.subdivisions));
+  for (int lift : model.window_lifts) tries.push_back(certify_window(model, lift, model.subdivisions));
   std::size_t best = 0;
   for (std::size_t i = 1; i < tries.size(); ++i)
     if (score(tries[i]) < score(tries[best]) || (!tries[best].valid && !tries[i].valid && tries[i].rho < tries[best].rho))

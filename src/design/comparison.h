@@ -41,6 +41,8 @@ struct SampledModel {
   // Lifted comparison systems certify() tries (periods per step), and the
   // cuts per parameter of their enclosures.
   std::vector<int> lifts = {10, 25, 50, 100};
+  // Window certificates (certify_window) to try, periods per lifted step.
+  std::vector<int> window_lifts;
   int subdivisions = 1;
   // Pieces each parameter's interval is cut into for the lifted systems
   // (times `subdivisions`; empty: one each). A parameter constant along a
@@ -91,6 +93,35 @@ LawCertificate search_basis(const SampledModel& model, const Eigen::MatrixXd& T0
 // constant nominal speed and curvature along a piece of path); with 1, the
 // parameters may vary in time over the whole box.
 LawCertificate certify_lifted(const SampledModel& model, int periods, int subdivisions);
+
+// A and E at the center of `box` (a sub-box of the model's parameter box)
+// and their entry-wise radius around it over the sub-box.
+void enclose(const SampledModel& m, const std::vector<Interval>& box, Eigen::MatrixXd& A_c, Eigen::MatrixXd& A_r,
+             Eigen::MatrixXd& E_c, Eigen::MatrixXd& E_r);
+// The sub-boxes the lifted certificates cut the parameter box into:
+// `subdivisions` times the model's cuts per parameter (written to `pieces`).
+std::vector<std::vector<Interval>> sub_boxes(const SampledModel& model, int subdivisions, std::vector<int>* pieces);
+
+// The center's powers over a sub-box, for the lifted and window
+// certificates: U[j] = |A_c^j| and G[j] >= |A_c^j E| n, j = 0..N.
+struct LiftPowers {
+  Eigen::MatrixXd A_c, A_r, E_c, E_r;
+  std::vector<Eigen::MatrixXd> U;
+  std::vector<Eigen::VectorXd> G;
+};
+LiftPowers lift_powers(const SampledModel& m, const std::vector<Interval>& box, int N);
+// A lifted certificate's frame: the states, T = I in unit blocks, lift N,
+// M = |A_c^N| and its rho; zero bounds (not yet valid).
+LawCertificate lifted_frame(const SampledModel& m, const LiftPowers& p, int N);
+
+// The window certificate (design/window.cpp): with the same lifted
+// enclosures, the set "the last N + 1 samples all within x" is invariant
+// (x = |A_c^N| x + c(x), the remainder at x itself, so the lifted form's
+// transient between lifted steps does not enter x), and from a start set
+// |e_0| <= s every sample stays within a transient bound and the window set
+// is reached after `periods` samples. Reported: bounds = x, transient, the
+// start set (absorbing) and periods; window = true.
+LawCertificate certify_window(const SampledModel& model, int periods, int subdivisions);
 
 // Block-wise norms of m: out(b, c) = || m(rows of block b, cols of block c) ||_2.
 Eigen::MatrixXd block_norm_map(const Eigen::MatrixXd& m, const std::vector<int>& row_blocks,

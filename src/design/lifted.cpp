@@ -8,8 +8,6 @@
 
 namespace shoal::design {
 
-namespace {
-
 // A and E at the sub-box's center, and the entry-wise radius around it:
 // the entries are multilinear in the parameters, so |A(p) - A(center)| is
 // largest at a vertex. Taking the center value (not the midrange) keeps the
@@ -30,32 +28,69 @@ void enclose(const SampledModel& m, const std::vector<Interval>& box, Eigen::Mat
   }
 }
 
+std::vector<std::vector<Interval>> sub_boxes(const SampledModel& model, int subdivisions, std::vector<int>* pieces) {
+  const int S = std::max(1, subdivisions);
+  const std::size_t np = model.params.size();
+  std::vector<int> cuts(np, S);
+  for (std::size_t i = 0; i < np && i < model.cuts.size(); ++i) cuts[i] = S * std::max(1, model.cuts[i]);
+  std::size_t boxes = 1;
+  for (std::size_t i = 0; i < np; ++i) boxes *= static_cast<std::size_t>(cuts[i]);
+  std::vector<std::vector<Interval>> out(boxes, std::vector<Interval>(np));
+  for (std::size_t k = 0; k < boxes; ++k) {
+    std::size_t code = k;
+    for (std::size_t i = 0; i < np; ++i) {
+      const int P = cuts[i];
+      const int piece = static_cast<int>(code % static_cast<std::size_t>(P));
+      code /= static_cast<std::size_t>(P);
+      const Interval& full = model.params[i];
+      const double w = (full.hi - full.lo) / P;
+      out[k][i] = {full.lo + piece * w, piece + 1 == P ? full.hi : full.lo + (piece + 1) * w};
+    }
+  }
+  if (pieces) *pieces = cuts;
+  return out;
+}
+
+LiftPowers lift_powers(const SampledModel& m, const std::vector<Interval>& box, int N) {
+  const auto n = static_cast<Eigen::Index>(m.states.size());
+  LiftPowers p;
+  enclose(m, box, p.A_c, p.A_r, p.E_c, p.E_r);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n);
+  for (int j = 0; j <= N; ++j) {
+    p.U.push_back(P.cwiseAbs());
+    p.G.push_back(m.noise.size() ? Eigen::VectorXd(((P * p.E_c).cwiseAbs() + P.cwiseAbs() * p.E_r) * m.noise)
+                                 : Eigen::VectorXd(Eigen::VectorXd::Zero(n)));
+    P = P * p.A_c;
+  }
+  return p;
+}
+
+LawCertificate lifted_frame(const SampledModel& m, const LiftPowers& p, int N) {
+  const auto n = static_cast<Eigen::Index>(m.states.size());
+  LawCertificate cert;
+  cert.law = m.law;
+  cert.states = m.states;
+  cert.blocks.assign(static_cast<std::size_t>(n), 1);
+  cert.T = Eigen::MatrixXd::Identity(n, n);
+  cert.lift = N;
+  cert.M = p.U.back();
+  cert.rho = spectral_radius(cert.M);
+  cert.absorbing = cert.bounds = Eigen::VectorXd::Zero(n);
+  return cert;
+}
+
+namespace {
+
 // The lifted certificate of one sub-box. With A = A_c + D, |D| <= A_r, the
 // loop is e_k+1 = A_c e_k + (D e_k + E n_k + w_k): the deviation from the
 // center joins the remainder, and the center's exact powers carry the rest.
 LawCertificate lifted_box(const SampledModel& model, const std::vector<Interval>& box, int N) {
   const auto n = static_cast<Eigen::Index>(model.states.size());
-  LawCertificate cert;
-  cert.law = model.law;
-  cert.states = model.states;
-  cert.blocks.assign(static_cast<std::size_t>(n), 1);
-  cert.T = Eigen::MatrixXd::Identity(n, n);
-  cert.lift = N;
-  Eigen::MatrixXd A_c, A_r, E_c, E_r;
-  enclose(model, box, A_c, A_r, E_c, E_r);
-  // U[j] = |A_c^j|, G[j] >= |A_c^j E| n over the sub-box, j = 0..N.
-  std::vector<Eigen::MatrixXd> U;
-  std::vector<Eigen::VectorXd> G;
-  Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n);
-  for (int j = 0; j <= N; ++j) {
-    U.push_back(P.cwiseAbs());
-    G.push_back(model.noise.size() ? Eigen::VectorXd(((P * E_c).cwiseAbs() + P.cwiseAbs() * E_r) * model.noise)
-                                   : Eigen::VectorXd(Eigen::VectorXd::Zero(n)));
-    P = P * A_c;
-  }
-  cert.M = U.back();
-  cert.rho = spectral_radius(cert.M);
-  cert.absorbing = cert.bounds = Eigen::VectorXd::Zero(n);
+  const LiftPowers lp = lift_powers(model, box, N);
+  const Eigen::MatrixXd &A_c = lp.A_c, &A_r = lp.A_r, &E_c = lp.E_c, &E_r = lp.E_r;
+  const std::vector<Eigen::MatrixXd>& U = lp.U;
+  const std::vector<Eigen::VectorXd>& G = lp.G;
+  LawCertificate cert = lifted_frame(model, lp, N);
   auto fail = [&](std::string why) {
     cert.valid = false;
     cert.reason = std::move(why);
@@ -158,24 +193,12 @@ LawCertificate lifted_box(const SampledModel& model, const std::vector<Interval>
 
 LawCertificate certify_lifted(const SampledModel& model, int periods, int subdivisions) {
   const int N = std::max(1, periods), S = std::max(1, subdivisions);
-  const std::size_t np = model.params.size();
-  std::vector<int> pieces(np, S);
-  for (std::size_t i = 0; i < np && i < model.cuts.size(); ++i) pieces[i] = S * std::max(1, model.cuts[i]);
-  std::size_t boxes = 1;
-  for (std::size_t i = 0; i < np; ++i) boxes *= static_cast<std::size_t>(pieces[i]);
-  std::vector<Interval> sub(np);
+  std::vector<int> pieces;
+  const std::vector<std::vector<Interval>> subs = sub_boxes(model, S, &pieces);
   LawCertificate out;
   double force = 0, torque = 0;  // the feedback's largest shares of their levels
-  for (std::size_t k = 0; k < boxes; ++k) {
-    std::size_t code = k;
-    for (std::size_t i = 0; i < np; ++i) {
-      const int P = pieces[i];
-      const int piece = static_cast<int>(code % static_cast<std::size_t>(P));
-      code /= static_cast<std::size_t>(P);
-      const Interval& full = model.params[i];
-      const double w = (full.hi - full.lo) / P;
-      sub[i] = {full.lo + piece * w, piece + 1 == P ? full.hi : full.lo + (piece + 1) * w};
-    }
+  for (std::size_t k = 0; k < subs.size(); ++k) {
+    const std::vector<Interval>& sub = subs[k];
     LawCertificate c = lifted_box(model, sub, N);
     if (k == 0) out.first_pass = c.first_pass;
     else if (c.first_pass.size() == out.first_pass.size()) out.first_pass = out.first_pass.cwiseMax(c.first_pass);

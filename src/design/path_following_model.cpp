@@ -411,6 +411,9 @@ SampledModel sway_model(const control::Gains& g, const UncertaintyBox& box, cons
   // powers of A transient for long: lifted steps of 100 periods and more
   // keep |A^N| small, so the set at the lifted steps is close to the offset.
   m.lifts = {100, 200, 400};
+  // And the window form over 100 periods: no transient between lifted steps
+  // in its bound, entered within a few hundred seconds (design/window.cpp).
+  m.window_lifts = {100};
   const control::Saturation sat = g.saturation;
   const double max_speed = box.nominal.max_speed;
   const Eigen::VectorXd noise = m.noise;

@@ -170,6 +170,7 @@ guidance::Path arc(double c, double length, double y_offset = 0) {
 
 struct RunResult {
   std::array<double, kMaxVariables> max{};  // largest |e| in steady state, report order
+  std::array<double, kMaxVariables> from_start{};  // largest |e| over the whole run (window certificates)
   std::uint64_t periods = 0, saturated = 0;
   long reach = -1;    // gathering: periods to the admissible set, -1 not reached
   long horizon = 0;   // gathering: the periods it was given
@@ -184,6 +185,7 @@ struct RunResult {
         std::isfinite(x.v) && std::isfinite(x.r))
       return false;
     max.fill(HUGE_VAL);
+    from_start.fill(HUGE_VAL);
     slip.fill(HUGE_VAL);
     blew_up = true;
     return true;
@@ -191,6 +193,7 @@ struct RunResult {
   // A non-finite error (a diverged run) is an infinitely large one.
   static void keep(double& m, double e) { m = std::isfinite(e) ? std::max(m, std::abs(e)) : HUGE_VAL; }
   void see(int v, double e) { keep(max[v], e); }
+  void see_from_start(int v, double e) { keep(from_start[v], e); }
   // One period [t_k, t_k+1) under a held input: the plant's beta' at both
   // ends and their difference over h (the period's beta'').
   void see_slip(double rate_start, double rate_end, double h) {
@@ -312,14 +315,13 @@ RunResult run_path_following(const control::Gains& g, const UncertaintyBox& box,
     n.dr = adversarial(d, kDr, mb.dr, e.dr, alt);
     const control::Command c = law.update(x, n);
     last_force = c.input.F;
-    if (t >= o.settle && !at_end) {
+    if (!at_end) {
       const control::PathErrors& te = law.errors();  // true errors at t_k
-      r.see(0, te.s1);
-      r.see(1, te.du);
-      r.see(2, te.y1);
-      r.see(3, te.psi);
-      r.see(4, te.dr);
-      r.see(5, x.v - v_eq);
+      const double seen[6] = {te.s1, te.du, te.y1, te.psi, te.dr, x.v - v_eq};
+      for (int i = 0; i < 6; ++i) {
+        r.see_from_start(i, seen[i]);
+        if (t >= o.settle) r.see(i, seen[i]);
+      }
     }
     ++r.periods;
     r.saturated += c.saturated;
@@ -490,14 +492,12 @@ RunResult run_avoidance(const control::Gains& g, const UncertaintyBox& box, cons
     last = control::path_errors(model, detour, xf, target_s, target_speed, last_force);
     last_ds = s_true - slot.distance;
     last_force = c.input.F;
-    if (t >= o.settle && !at_end) {
-      r.see(0, last.s1);
-      r.see(1, xf.u - d.speed);
-      r.see(2, last_ds);
-      r.see(3, last.y1);
-      r.see(4, last.psi);
-      r.see(5, last.dr);
-      r.see(6, xf.v);
+    if (!at_end) {
+      const double seen[7] = {last.s1, xf.u - d.speed, last_ds, last.y1, last.psi, last.dr, xf.v};
+      for (int i = 0; i < 7; ++i) {
+        r.see_from_start(i, seen[i]);
+        if (t >= o.settle) r.see(i, seen[i]);
+      }
     }
     ++r.periods;
     r.saturated += c.saturated;
@@ -640,6 +640,15 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
   VerifyReport rep;
   rep.law = law;
   rep.runs = opt.runs;
+  VerifyOptions o = opt;
+  if (cert.window) {
+    // Steady state from the certificate's entry time on, for as long a
+    // window as asked.
+    o.settle = std::max(opt.settle, cert.periods * gains.h);
+    o.duration = o.settle + (opt.duration - opt.settle);
+  }
+  rep.duration = o.duration;
+  rep.settle = o.settle;
   const std::vector<std::string> names = reported_states(law);
   for (const std::string& n : names) {
     if (index_of(cert, n) < 0)
@@ -647,6 +656,11 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
                                   "'");
     rep.variables.push_back({n, 0.0, cert.bound(n)});
   }
+  // A window certificate also bounds every sample from the start (its transient).
+  const std::size_t steady_count = rep.variables.size();
+  if (cert.window)
+    for (const std::string& n : names)
+      rep.variables.push_back({n + " (from t=0)", 0.0, cert.transient(index_of(cert, n))});
   if (law == Law::gathering) rep.variables.push_back({"periods", 0.0, double(cert.periods)});
   // Path following and avoidance have the sway in their states: they assume
   // nothing about the side-slip.
@@ -671,10 +685,10 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
     const std::uint64_t noise_seed = run_seed(opt.seed, i, 1);
     RunResult r;
     switch (law) {
-      case Law::path_following: r = run_path_following(gains, box, cert, d, opt); break;
-      case Law::formation: r = run_formation(gains, box, cert, d, opt, noise_seed); break;
-      case Law::avoidance: r = run_avoidance(gains, box, cert, d, opt, noise_seed); break;
-      case Law::gathering: r = run_gathering(gains, box, cert, d, opt, noise_seed); break;
+      case Law::path_following: r = run_path_following(gains, box, cert, d, o); break;
+      case Law::formation: r = run_formation(gains, box, cert, d, o, noise_seed); break;
+      case Law::avoidance: r = run_avoidance(gains, box, cert, d, o, noise_seed); break;
+      case Law::gathering: r = run_gathering(gains, box, cert, d, o, noise_seed); break;
     }
     periods += r.periods;
     saturated += r.saturated;
@@ -691,7 +705,10 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
       rep.exceedances += gather(rep.variables[0], double(needed), i);
       continue;
     }
-    for (std::size_t j = 0; j < rep.variables.size(); ++j) rep.exceedances += gather(rep.variables[j], r.max[j], i);
+    for (std::size_t j = 0; j < rep.variables.size(); ++j) {
+      const double value = j < steady_count ? r.max[j] : r.from_start[j - steady_count];
+      rep.exceedances += gather(rep.variables[j], value, i);
+    }
   }
   rep.saturated_share = periods ? double(saturated) / double(periods) : 0.0;
   return rep;

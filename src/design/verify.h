@@ -60,6 +60,10 @@ struct VariableReport {
 struct VerifyReport {
   Law law = Law::path_following;
   int runs = 0;
+  // The duration and settling time used (s). For a window certificate the
+  // steady state starts no earlier than the certificate's entry time, and
+  // the runs are lengthened to keep the steady window the options asked for.
+  double duration = 0, settle = 0;
   std::vector<VariableReport> variables;  // model order of cert.states (a subset)
   double saturated_share = 0;  // share of the law's periods with a saturated feedback term, all runs
   int exceedances = 0;         // (run, variable) pairs above the bound

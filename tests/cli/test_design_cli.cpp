@@ -76,17 +76,22 @@ TEST(DesignCli, VerifyPathFollowingFindsNoErrorAboveItsBound) {
   for (const auto& v : j["laws"][0]["variables"]) EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>());
 }
 
-// The set is invariant: from its edge the errors stay inside the bounds at
-// every sample, not only in steady state.
+// From the edge of the start set the errors stay inside the transient
+// bounds at every sample, and inside the window bounds from the
+// certificate's entry time on (the shipped certificate is a window one).
 TEST(DesignCli, VerifyPathFollowingHoldsFromTheEdgeOfTheSet) {
   const auto r = run_shoal("design verify " + kShipped + " --law path_following --runs 100 --settle 0 --json");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  ASSERT_EQ(j["laws"][0]["variables"].size(), 6u);  // s1 du y1 psi dr v
-  for (const auto& v : j["laws"][0]["variables"]) {
+  const auto& law = j["laws"][0];
+  ASSERT_EQ(law["variables"].size(), 12u);  // s1 du y1 psi dr v, in steady state and from t = 0
+  EXPECT_GT(law["settle"].get<double>(), 0.0);  // raised to the entry time
+  for (const auto& v : law["variables"]) {
     EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>()) << v["name"];
-    // Started on the edge: the largest error is a sizeable part of its bound.
-    EXPECT_GT(v["observed"].get<double>(), 0.3 * v["certified"].get<double>()) << v["name"];
+    // From the edge, the largest error is a sizeable part of the transient bound.
+    if (v["name"].get<std::string>().find("from t=0") != std::string::npos) {
+      EXPECT_GT(v["observed"].get<double>(), 0.3 * v["certified"].get<double>()) << v["name"];
+    }
   }
 }
 
@@ -110,7 +115,7 @@ TEST(DesignCli, AnEditedCertificateDoesNotCheck) {
   }
   {
     const std::string edited =
-        std::regex_replace(text, std::regex(R"(\n        y1: 0\.07[0-9]*)"), "\n        y1: 0.05", std::regex_constants::format_first_only);
+        std::regex_replace(text, std::regex(R"(\n        y1: 0\.0[0-9]*)"), "\n        y1: 0.001", std::regex_constants::format_first_only);
     ASSERT_NE(edited, text);
     const auto path = shoal::test::cli_scratch("smaller_bound.yaml");
     std::ofstream(path) << edited;

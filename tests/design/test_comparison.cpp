@@ -204,6 +204,7 @@ TEST(Design, ShippedCertificateBoundsShrinkWithTheBox) {
   const UncertaintyBox box =
       load_uncertainty(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv_reduced.yaml", paper_auv());
   auto redo = [&](const SampledModel& m) {
+    if (stored.window) return certify_window(m, stored.lift, stored.subdivisions);
     return stored.lift > 1 ? certify_lifted(m, stored.lift, stored.subdivisions) : certify_with(m, stored.T, stored.blocks);
   };
   const LawCertificate full = redo(path_following_model(g, box));
@@ -215,6 +216,8 @@ TEST(Design, ShippedCertificateBoundsShrinkWithTheBox) {
     EXPECT_LE(c.rho, full.rho + 1e-12) << f;
     for (Eigen::Index i = 0; i < c.bounds.size(); ++i)
       EXPECT_LE(c.bounds(i), full.bounds(i) * (1 + 1e-9)) << f << " " << c.states[static_cast<std::size_t>(i)];
+    for (Eigen::Index i = 0; i < c.transient.size(); ++i)
+      EXPECT_LE(c.transient(i), full.transient(i) * (1 + 1e-9)) << f << " " << c.states[static_cast<std::size_t>(i)];
   }
 }
 
