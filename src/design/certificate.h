@@ -49,10 +49,13 @@ struct LawCertificate {
   // keeping law's admissible set, from the uncertainty file's initial set.
   // Window certificates: periods until the window set is reached.
   int periods = 0;
-  // A window certificate (certify_window): `bounds` hold at every sample
-  // once the last lift + 1 samples have been within them; from the start
-  // set |e_0| <= absorbing, every sample is within `transient`, and the
-  // window holds after `periods` samples.
+  // A window certificate (certify_window), for parameters that stay in one
+  // of its pieces (`cuts`): from the start set |e_0| <= absorbing (with the
+  // law's held force at the start its feedforward, as a resumed law has it),
+  // every sample is within `transient`, and after `periods` samples within
+  // `bounds`. (Each piece's own window set, the last lift + 1 samples within
+  // its bound, is invariant; `bounds` is the largest over the pieces, so a
+  // window merely within `bounds` is not a start the certificate covers.)
   bool window = false;
   Eigen::VectorXd transient;
   bool valid = false;

@@ -151,7 +151,8 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
       reached = (Y.array() <= x.array()).all() && (Y_prev.array() <= x.array()).all();
     }
     if (!good || !reached) continue;
-    start = s, transient = X, periods = N + m * N, force = f, torque = g;
+    // Every sample: within X until the window holds, within x after.
+    start = s, transient = X.cwiseMax(x), periods = N + m * N, force = f, torque = g;
     break;
   }
   if (start.size() == 0) return fail("no start set from which the window set is reached");
