@@ -139,6 +139,19 @@ double adversarial(const RunDraw& d, Channel ch, double bound, double e, double 
   return 0;
 }
 
+// The path-following measurement errors of a sample under the run's sign
+// policy, against the true errors `e` (for hiding them).
+control::PathErrors adversarial_errors(const RunDraw& d, const MeasurementBounds& mb, const control::PathErrors& e,
+                                       double alternate) {
+  control::PathErrors n;
+  n.s1 = adversarial(d, kS1, mb.s1, e.s1, alternate);
+  n.y1 = adversarial(d, kY1, mb.y1, e.y1, alternate);
+  n.psi = adversarial(d, kPsi, mb.psi, e.psi, alternate);
+  n.du = adversarial(d, kDu, mb.du, e.du, alternate);
+  n.dr = adversarial(d, kDr, mb.dr, e.dr, alternate);
+  return n;
+}
+
 // The yaw rate at which the law's dr (r + beta' - c u_d, beta' from the
 // controller's model at v = 0) equals `dr`: beta' = -m_ur r / m_v there.
 double rate_for(double dr, double curvature, double target_speed, const vehicle::Params& model) {
@@ -307,12 +320,7 @@ RunResult run_path_following(const control::Gains& g, const UncertaintyBox& box,
     // The true errors the law is about to measure.
     const control::PathErrors e = control::path_errors(model, path, x, law.target_s(), at_end ? 0.0 : d.speed, last_force);
     const double alt = (k & 1) ? -1.0 : 1.0;
-    control::PathErrors n;
-    n.s1 = adversarial(d, kS1, mb.s1, e.s1, alt);
-    n.y1 = adversarial(d, kY1, mb.y1, e.y1, alt);
-    n.psi = adversarial(d, kPsi, mb.psi, e.psi, alt);
-    n.du = adversarial(d, kDu, mb.du, e.du, alt);
-    n.dr = adversarial(d, kDr, mb.dr, e.dr, alt);
+    const control::PathErrors n = adversarial_errors(d, mb, e, alt);
     const control::Command c = law.update(x, n);
     last_force = c.input.F;
     if (!at_end) {
@@ -468,12 +476,7 @@ RunResult run_avoidance(const control::Gains& g, const UncertaintyBox& box, cons
     // Hiding uses the true errors of the last sample (the avoider computes
     // the target speed of this one inside).
     const double alt = (k & 1) ? -1.0 : 1.0;
-    control::PathErrors n;
-    n.s1 = adversarial(d, kS1, mb.s1, last.s1, alt);
-    n.y1 = adversarial(d, kY1, mb.y1, last.y1, alt);
-    n.psi = adversarial(d, kPsi, mb.psi, last.psi, alt);
-    n.du = adversarial(d, kDu, mb.du, last.du, alt);
-    n.dr = adversarial(d, kDr, mb.dr, last.dr, alt);
+    const control::PathErrors n = adversarial_errors(d, mb, last, alt);
     const double s_true = std::hypot(xl.x - xf.x, xl.y - xf.y);
     const double nd = adversarial(d, kDistance, mb.distance, last_ds, alt);
     vehicle::State lm = xl;
