@@ -1,5 +1,7 @@
 # Written by `shoal design synth`: gains with the certificate they were
 # synthesized with (docs/design.md). `shoal design check` recomputes it.
+# Certified: path_following.
+# Not certified (the reasons are below): formation avoidance gathering.
 certified: false
 h: 0.2
 nominal_speed: 1.5

@@ -267,8 +267,13 @@ std::string write_gains_file(const control::Gains& g, const CertificateFile& cer
   out << YAML::Key << "laws" << YAML::Value << YAML::BeginMap;
   for (const LawCertificate& c : cert.laws) emit_law(out, c);
   out << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  // Which laws the certificate holds for, said where a reader of the file looks first.
+  std::string held, not_held;
+  for (const LawCertificate& c : cert.laws) (c.valid ? held : not_held) += std::string(" ") + law_name(c.law);
   return "# Written by `shoal design synth`: gains with the certificate they were\n"
-         "# synthesized with (docs/design.md). `shoal design check` recomputes it.\n" +
+         "# synthesized with (docs/design.md). `shoal design check` recomputes it.\n"
+         "# Certified:" + (held.empty() ? std::string(" none") : held) + ".\n" +
+         (not_held.empty() ? std::string() : "# Not certified (the reasons are below):" + not_held + ".\n") +
          std::string(out.c_str()) + "\n";
 }
 
