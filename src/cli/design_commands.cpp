@@ -215,9 +215,9 @@ void verify_command(const DesignOptions& o) {
                          100 * v.saturated_share,
                          assumptions_hold ? "" : "; the certificate's assumptions do NOT hold in these runs"));
     if (c.window) {
-      rep.line(fmt::format("  window certificate: steady state from {:.0f} s (its entry time, {} periods), runs of "
-                           "{:.0f} s; the rows 'from t=0' are its transient bound",
-                           v.settle, c.periods, v.duration));
+      rep.line(fmt::format("  window certificate: steady state from {:.0f} s (the later of --settle and its entry "
+                           "time, {} periods = {:.0f} s), runs of {:.0f} s; the rows 'from t=0' are its transient bound",
+                           v.settle, c.periods, c.periods * l.gains.h, v.duration));
       j["settle"] = v.settle;
       j["duration"] = v.duration;
     }

@@ -43,8 +43,14 @@ struct LawCertificate {
   Eigen::VectorXd absorbing;        // V bound, (I - M)^-1 c (one per block), at the lifted steps
   Eigen::VectorXd bounds;           // |e_i| <= bounds(i) at every sample, one per state
   // The largest feedback magnitude on the absorbing set, measurement errors
-  // included, as a share of its saturation level (< 1: saturation inactive).
+  // included, as a share of the level it is checked against: the
+  // saturation level times the sector factor below (with a factor of 1,
+  // share < 1 means saturation inactive).
   double force_share = 0, torque_share = 0;
+  // Saturation covered by a sector bound (with_sector in comparison.h): the
+  // raw feedback stays within this factor of its level, so the applied one
+  // is theta times it, theta in [1 / factor, 1]. 1: no sector bound.
+  double force_sector = 1, torque_sector = 1;
   // Gathering: periods after which the comparison system is inside the
   // keeping law's admissible set, from the uncertainty file's initial set.
   // Window certificates: periods until the window set is reached.

@@ -103,6 +103,10 @@ void emit_law(YAML::Emitter& out, const LawCertificate& c) {
   out << YAML::EndMap;
   out << YAML::Key << "force_share" << YAML::Value << c.force_share;
   out << YAML::Key << "torque_share" << YAML::Value << c.torque_share;
+  // Only a sector-bound certificate says so (absent: saturation shown inactive).
+  if (c.force_sector != 1 || c.torque_sector != 1)
+    out << YAML::Key << "sector" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.force_sector << c.torque_sector
+        << YAML::EndSeq;
   if (c.law == Law::gathering || c.window) out << YAML::Key << "periods" << YAML::Value << c.periods;
   if (c.window) {
     out << YAML::Key << "window" << YAML::Value << true;
@@ -237,6 +241,12 @@ LawCertificate read_law(control::KeyReader r, Law law) {
   }
   c.force_share = r.number("force_share", 0, 1e9);
   c.torque_share = r.number("torque_share", 0, 1e9);
+  if (r.has("sector")) {
+    const std::vector<double> sector = r.numbers("sector", 2);
+    if (!(sector[0] >= 1 && sector[1] >= 1 && std::isfinite(sector[0]) && std::isfinite(sector[1])))
+      r.fail(r.node()["sector"], fmt::format("'{}' must be two finite factors >= 1 (force, torque)", r.path_of("sector")));
+    c.force_sector = sector[0], c.torque_sector = sector[1];
+  }
   c.window = r.has("window") && r.flag("window");
   if (law == Law::gathering || c.window) c.periods = static_cast<int>(r.number("periods", 0, 1e9));
   if (c.window) {
@@ -319,7 +329,17 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
                            box.speed.hi);
   else if (stored->box_echo != box_echo(box))
     mismatch = "the box echoed in the certificate differs from the uncertainty file " + box.source;
-  auto redo = [&](const SampledModel& m, const LawCertificate& s) {
+  auto redo = [&](const SampledModel& model, const LawCertificate& s) {
+    SampledModel m;
+    try {
+      m = with_sector(model, s.force_sector, s.torque_sector);
+    } catch (const std::invalid_argument& e) {
+      LawCertificate refused;
+      refused.law = s.law;
+      refused.states = model.states;
+      refused.reason = e.what();
+      return refused;
+    }
     if (s.window) return certify_window(m, s.lift, s.subdivisions);
     return s.lift > 1 ? certify_lifted(m, s.lift, s.subdivisions) : certify_with(m, s.T, s.blocks);
   };
@@ -346,6 +366,9 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
       r.why = c.reason;
     } else if (!s.valid) {
       r.why = "the stored certificate says it is not valid";
+    } else if (c.force_sector != s.force_sector || c.torque_sector != s.torque_sector) {
+      r.why = fmt::format("the recomputed certificate needs a sector bound of {} / {}, stored {} / {}", c.force_sector,
+                          c.torque_sector, s.force_sector, s.torque_sector);
     } else if (!no_larger(c.rho, s.rho)) {
       r.why = fmt::format("rho(M) = {:.6g}, stored {:.6g}", c.rho, s.rho);
     } else if (s.law == Law::gathering && c.periods > s.periods) {

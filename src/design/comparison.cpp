@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Cholesky>
@@ -241,6 +242,7 @@ LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T,
   LawCertificate cert;
   cert.law = model.law;
   cert.states = model.states;
+  cert.force_sector = model.force_sector, cert.torque_sector = model.torque_sector;
   cert.blocks = blocks;
   cert.T = T;
   const auto n = static_cast<Eigen::Index>(model.states.size());
@@ -344,6 +346,22 @@ LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T,
                               model.states[static_cast<std::size_t>(i)], cert.bounds(i), level));
   cert.valid = true;
   return cert;
+}
+
+SampledModel with_sector(SampledModel m, double force_sigma, double torque_sigma) {
+  auto widen = [&m](int param, double sigma, double& level, double& stored, const char* what) {
+    if (!(sigma >= 1) || !std::isfinite(sigma))
+      throw std::invalid_argument(fmt::format("the {} sector must be a finite factor >= 1 (got {})", what, sigma));
+    if (sigma == 1) return;
+    if (param < 0 || static_cast<std::size_t>(param) >= m.params.size())
+      throw std::invalid_argument(fmt::format("this law's {} has no sector bound (its input gain also carries feedforward)", what));
+    m.params[static_cast<std::size_t>(param)].lo /= sigma;
+    level *= sigma;
+    stored = sigma;
+  };
+  widen(m.force_gain, force_sigma, m.force_sat, m.force_sector, "force");
+  widen(m.torque_gain, torque_sigma, m.torque_sat, m.torque_sector, "torque");
+  return m;
 }
 
 }  // namespace shoal::design

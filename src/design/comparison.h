@@ -59,7 +59,22 @@ struct SampledModel {
   std::function<Eigen::VectorXd(const Eigen::VectorXd& e_bound)> output_slack;
   // Nested saturations that must stay inactive: (state index, level).
   std::vector<std::pair<int, double>> limits;
+  // The parameters that scale the saturated feedback force and torque and
+  // nothing else (-1: none; with_sector needs them).
+  int force_gain = -1, torque_gain = -1;
+  // The sector bound the model was built with (with_sector; 1: none).
+  double force_sector = 1, torque_sector = 1;
 };
+
+// Saturation covered by a sector bound instead of shown inactive: while the
+// raw feedback stays within sigma times its level, sat(u) = theta u with
+// theta in [1 / sigma, 1], held with the input over a period. theta then
+// scales the input gain: its parameter's lower end drops by 1 / sigma (time
+// varying, as every parameter of the one-period and uncut lifted forms may
+// be), and the level the certificate checks the raw feedback against rises
+// to sigma times the saturation. sigma = 1 is the model itself. Throws
+// std::invalid_argument for sigma < 1 or a model without the parameter.
+SampledModel with_sector(SampledModel model, double force_sigma, double torque_sigma);
 
 // T from the nominal A, three ways: its real modal form (one block per real
 // eigenvalue, one per complex pair), one quadratic Lyapunov function per

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include <Eigen/LU>
+#include <fmt/format.h>
 
 #include "control/formation.h"
 
@@ -189,18 +190,27 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
   m.torque_row(6) = 1;
   m.force_sat = g.saturation.force;
   m.torque_sat = g.saturation.torque;
+  m.force_gain = 0, m.torque_gain = 1;  // F and G are pure feedback over the drag cancellation
   // The handover set must contain the absorbing set, or the follower would gather again.
   m.limits = {{0, 4 * g.gathering.handover_ds}, {2, 4 * g.gathering.handover_dtheta}};
   m.subsystems = {9};
+  // The window form (design/window.cpp): the loop's slow modes keep |A^N|
+  // from being small for short lifts, and the remainder is evaluated at the
+  // window bound itself rather than at the transient from the edge.
+  m.window_lifts = {100, 400};
   // How fast the held disturbances can move: the leader's speed error by
   // its feedback force (and drag mismatch), its course error by its dr bound.
   const BoxTerms lt(box);
   const double leader_du_rate = lt.a_u.hi * (leader.force_share * g.saturation.force +
                                              lt.surge_mismatch(u_hi, lt.sway(leader.bound("dr") + box.curvature * u_hi)));
   const double leader_psi_rate = leader.bound("dr");
-  m.remainder = [t, box, h, k, mu, chain, cphi, sphi, s_star, leader_du, leader_psi, leader_du_rate,
-                 leader_psi_rate](const Eigen::VectorXd& e) -> Eigen::VectorXd {
-    const double F = e(5), G = e(6);
+  const control::Saturation sat = g.saturation;
+  m.remainder = [t, box, h, k, mu, chain, cphi, sphi, s_star, leader_du, leader_psi, leader_du_rate, leader_psi_rate,
+                 sat](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+    // The plant sees the saturated feedback: however large the raw F and G
+    // (under a sector bound), the intra-period motion is driven by at most
+    // the saturation levels.
+    const double F = std::min(e(5), sat.force), G = std::min(e(6), sat.torque);
     const double beta_rate = box.side_slip_rate;
     // Intra-period bounds of x, by a monotone fixed point.
     Eigen::VectorXd x = e.head(5);
@@ -308,6 +318,7 @@ SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox
   m.torque_noise = m.torque_row;
   m.force_sat = g.saturation.force;
   m.torque_sat = g.saturation.torque;
+  m.force_gain = 0, m.torque_gain = 1;  // pure feedback over the drag cancellation
   m.subsystems = {1, 2};
   m.lifts = {};  // the outer comparison system steps period by period
   const control::GatheringParams gp = g.gathering;
@@ -335,16 +346,26 @@ SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox
 
 }  // namespace
 
-LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& box) {
+namespace {
+
+// The approach for one sector bound sigma of the inner loops' saturation.
+LawCertificate certify_gathering_in(const control::Gains& g, const UncertaintyBox& box, double sigma) {
   auto rates = std::make_shared<CommandRates>();
   const control::GatheringParams& gp = g.gathering;
   const double h = g.h, L = gp.lookahead;
   const double v_max = box.speed.hi + gp.max_extra_speed;  // fastest the follower is asked to go
   // The inner certificate for still commands (its T serves the whole
   // approach), then the comparison system driven by the commands' rates.
-  const SampledModel inner = gathering_inner_model(g, box, rates);
+  const SampledModel inner = with_sector(gathering_inner_model(g, box, rates), sigma, sigma);
   LawCertificate cert = certify(inner);
   if (!cert.valid) return cert;
+  // Along the approach the errors grow past the inner absorbing set, and
+  // the linear comparison system holds only while the raw feedback stays
+  // inside its sector (sigma times the saturation level; sigma = 1: no
+  // saturation at all).
+  auto feedback_level = [&](const Eigen::RowVectorXd& row, const Eigen::RowVectorXd& noise, const Eigen::VectorXd& e) {
+    return row.cwiseAbs().dot(e) + noise.cwiseAbs().dot(inner.noise);
+  };
   const LawCertificate pf = certify(path_following_model(g, box));
   if (!pf.valid) {
     cert.valid = false;
@@ -392,6 +413,19 @@ LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& 
         const double c_rate = v_max * std::min(1.0, std::sin(los + eps_chi));
         rates->speed = gp.speed_gain * (std::abs(along_rate) + eps_u);
         rates->course = L * c_rate / (L * L + c * c);
+        const double force = feedback_level(inner.force_row, inner.force_noise, e),
+                     torque = feedback_level(inner.torque_row, inner.torque_noise, e);
+        if (force > inner.force_sat || torque > inner.torque_sat) {
+          cert.valid = false;
+          cert.reason = fmt::format(
+              "the inner loops' feedback leaves its sector at period {} (force {:.2f}, torque {:.2f} times the saturation level, "
+              "the sector allows {})",
+              k,
+              force / g.saturation.force, torque / g.saturation.torque, sigma);
+          return cert;
+        }
+        cert.force_share = std::max(cert.force_share, force / inner.force_sat);
+        cert.torque_share = std::max(cert.torque_share, torque / inner.torque_sat);
         const Eigen::VectorXd w = inner.remainder(e);
         if (!w.allFinite()) {
           cert.valid = false;
@@ -407,6 +441,23 @@ LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& 
   }
   cert.periods = worst;
   return cert;
+}
+
+}  // namespace
+
+LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& box) {
+  // No saturation first; then sector bounds that let the feedback exceed
+  // its level by 2 and 4 (the loops' gain then falls to a half, a quarter).
+  LawCertificate first;
+  std::string why;
+  for (double sigma : {1.0, 2.0, 4.0}) {
+    LawCertificate c = certify_gathering_in(g, box, sigma);
+    if (c.valid) return c;
+    why += sigma == 1.0 ? c.reason : fmt::format("; under a sector bound of {}: {}", sigma, c.reason);
+    if (sigma == 1.0) first = std::move(c);
+  }
+  first.reason = why;
+  return first;
 }
 
 std::vector<LawCertificate> certify_all(const control::Gains& g, const UncertaintyBox& box) {

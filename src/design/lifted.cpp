@@ -70,6 +70,7 @@ LawCertificate lifted_frame(const SampledModel& m, const LiftPowers& p, int N) {
   LawCertificate cert;
   cert.law = m.law;
   cert.states = m.states;
+  cert.force_sector = m.force_sector, cert.torque_sector = m.torque_sector;
   cert.blocks.assign(static_cast<std::size_t>(n), 1);
   cert.T = Eigen::MatrixXd::Identity(n, n);
   cert.lift = N;

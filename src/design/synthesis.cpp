@@ -31,22 +31,29 @@ LawCertificate quick(SampledModel m) {
   return c;
 }
 
-// Certified bounds relative to their scales, averaged; an invalid
-// certificate costs more than any valid one, less the closer rho is to 1.
-double cost(const LawCertificate& c, const std::vector<std::pair<std::string, double>>& scales, double margin) {
-  if (!(c.rho < 1 - margin)) return 1e6 + std::min(c.rho, 1e3);
-  const bool valid = c.valid;
-  const Eigen::VectorXd& b = valid ? c.bounds : c.first_pass;
-  if (b.size() != static_cast<Eigen::Index>(c.states.size())) return 1e5;
+using Scales = std::vector<std::pair<std::string, double>>;
+
+double scaled_sum(const LawCertificate& c, const Eigen::VectorXd& b, const Scales& scales) {
   double sum = 0;
   for (const auto& [name, scale] : scales) {
     const auto at = std::find(c.states.begin(), c.states.end(), name) - c.states.begin();
     sum += b(at) / scale;
   }
-  sum /= static_cast<double>(scales.size());
-  // Invalid: steer by what the errors alone would give, and out of saturation.
+  return sum / static_cast<double>(scales.size());
+}
+
+// Certified bounds relative to their scales, averaged; an invalid
+// certificate costs more than any valid one, less the closer rho is to 1.
+// While invalid the search steers by what the errors alone would give
+// (`steer`: by default the same scales) and out of saturation.
+double cost(const LawCertificate& c, const Scales& scales, double margin, const Scales* steer = nullptr) {
+  if (!(c.rho < 1 - margin)) return 1e6 + std::min(c.rho, 1e3);
+  const bool valid = c.valid;
+  const Eigen::VectorXd& b = valid ? c.bounds : c.first_pass;
+  if (b.size() != static_cast<Eigen::Index>(c.states.size())) return 1e5;
+  if (valid) return scaled_sum(c, b, scales);
   const double over = std::max(0.0, c.force_share - 1) + std::max(0.0, c.torque_share - 1);
-  return valid ? sum : 1e3 * (1 + sum + over);
+  return 1e3 * (1 + scaled_sum(c, b, steer ? *steer : scales) + over);
 }
 
 template <class F>
@@ -72,10 +79,17 @@ std::vector<double> minimize(F f, std::vector<double> x, const std::vector<doubl
   return x;
 }
 
-const std::vector<std::pair<std::string, double>> kPathScales = {
+const Scales kPathScales = {
     {"s1", 1.0}, {"du", 0.1}, {"y1", 1.0}, {"psi", 0.1}, {"dr", 0.05}};
-const std::vector<std::pair<std::string, double>> kFormationScales = {{"ds", 1.0}, {"dtheta", 0.1}};
-const std::vector<std::pair<std::string, double>> kAvoidanceScales = {{"s1", 1.0}, {"ds", 1.0}, {"y1", 1.0}, {"psi", 0.1}};
+const Scales kFormationScales = {{"ds", 1.0}, {"dtheta", 0.1}};
+// What makes formation keeping's remainder close (measured, docs/design.md):
+// the follower's own speed and course excursions (the second-order geometry
+// is their product with the bearing error) and the feedback's size, not the
+// distance alone. Scales of 0.01 (m/s, rad, rad/s) and the saturation levels.
+Scales formation_steer(const control::Saturation& sat) {
+  return {{"ds", 1.0}, {"dV", 0.01}, {"dtheta", 0.01}, {"dpsi", 0.01}, {"r", 0.01}, {"F", sat.force}, {"G", sat.torque}};
+}
+const Scales kAvoidanceScales = {{"s1", 1.0}, {"ds", 1.0}, {"y1", 1.0}, {"psi", 0.1}};
 
 }  // namespace
 
@@ -129,8 +143,9 @@ SynthesisResult synthesize(const control::Gains& start, const UncertaintyBox& bo
       g.formation.b_theta = v[5];
       return g;
     };
+    const Scales steer = formation_steer(r.gains.saturation);
     auto f_cost = [&](const std::vector<double>& v) {
-      return cost(quick(formation_model(f_gains(v), box, pf)), kFormationScales, opt.margin);
+      return cost(quick(formation_model(f_gains(v), box, pf)), kFormationScales, opt.margin, &steer);
     };
     const control::FormationGains& f = r.gains.formation;
     std::vector<double> v0 = {std::log(std::max(f.k1, 1.0)), std::log(std::max(f.k2, 1.0)),

@@ -383,10 +383,13 @@ RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, cons
   const std::vector<double>& a_theta = g.formation.a_theta;
   for (std::uint64_t k = 0; k < periods; ++k) {
     const double t = double(k) * h;
-    if (t >= o.settle) {
+    {
       const control::RelativePose rp = control::relative_pose(xl, xf);
-      r.see(0, rp.s - slot.distance);
-      r.see(1, control::modulo_pi(rp.theta - slot.bearing));
+      const double seen[2] = {rp.s - slot.distance, control::modulo_pi(rp.theta - slot.bearing)};
+      for (int i = 0; i < 2; ++i) {
+        r.see_from_start(i, seen[i]);
+        if (t >= o.settle) r.see(i, seen[i]);
+      }
     }
     const control::Command lc = leader_law.update(xl, leader_errors(leader_noise, mb));
     const control::Command fc = keeper.update(xf);

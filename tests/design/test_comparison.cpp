@@ -2,6 +2,7 @@
 // against brute-force worst-case simulation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include <unsupported/Eigen/MatrixFunctions>
@@ -101,6 +102,75 @@ TEST(Comparison, BruteForceStaysInsideTheBounds) {
     EXPECT_LE(seen[i], c.bounds(i)) << c.states[static_cast<std::size_t>(i)];
     EXPECT_GT(seen[i], 0.0);
   }
+}
+
+// x+ = x + h a sat(u), u = -k (x + n) with a in [0.9, 1.1], h k = 0.5 and
+// |n| <= 0.1: a law's saturated loop, its input gain the first parameter.
+// Scalar, so every form of the certificate gives the exact worst case:
+// unsaturated, |x| <= 0.55 * 0.1 / 0.45 and the feedback reaches
+// 2.5 (x + 0.1) = 0.556; under a sector of 2 the gain may fall to 0.45,
+// |x| <= 0.055 / 0.225 and the feedback reaches 0.861.
+SampledModel saturated_loop(double level) {
+  SampledModel m;
+  m.states = {"x"};
+  m.params = {{0.9, 1.1}};
+  m.nominal = {1.0};
+  const double hk = 0.5;
+  m.step = [=](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+    A = Eigen::MatrixXd::Constant(1, 1, 1 - p[0] * hk);
+    E = Eigen::MatrixXd::Constant(1, 1, -p[0] * hk);
+  };
+  m.noise = Eigen::VectorXd::Constant(1, 0.1);
+  m.remainder = [](const Eigen::VectorXd&) { return Eigen::VectorXd::Zero(1); };
+  m.force_row = Eigen::RowVectorXd::Constant(1, -2.5);
+  m.force_noise = Eigen::RowVectorXd::Constant(1, -2.5);
+  m.torque_row = Eigen::RowVectorXd::Zero(1);
+  m.force_sat = level;
+  m.force_gain = 0;
+  return m;
+}
+
+TEST(Comparison, SectorBoundCoversSaturationThatIsActive) {
+  const double level = 0.5;  // below the unsaturated loop's 0.556
+  const LawCertificate plain = certify(saturated_loop(level));
+  EXPECT_FALSE(plain.valid);
+  EXPECT_NE(plain.reason.find("saturation"), std::string::npos) << plain.reason;
+  const SampledModel m = with_sector(saturated_loop(level), 2.0, 1.0);
+  EXPECT_DOUBLE_EQ(m.params[0].lo, 0.45);
+  EXPECT_DOUBLE_EQ(m.force_sat, 1.0);
+  const LawCertificate c = certify(m);
+  ASSERT_TRUE(c.valid) << c.reason;
+  EXPECT_EQ(c.force_sector, 2.0);
+  EXPECT_NEAR(c.bounds(0), 0.055 / 0.225, 1e-4);
+  EXPECT_NEAR(c.force_share, 2.5 * (0.055 / 0.225 + 0.1) / 1.0, 1e-3);
+  // Brute force with the saturation itself: |x| stays inside the bound,
+  // the raw feedback inside its sector, and saturation does occur.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  double seen = 0, widest = 0;
+  int saturated = 0;
+  for (int run = 0; run < 200; ++run) {
+    double x = (u(rng) < 0.5 ? -1 : 1) * c.bounds(0);
+    for (int k = 0; k < 400; ++k) {
+      const double a = run % 2 ? (u(rng) < 0.5 ? 0.9 : 1.1) : 0.9 + 0.2 * u(rng);
+      const double n = (run % 3 ? (x > 0 ? -0.1 : 0.1) : 0.1 * (2 * u(rng) - 1));  // worst sign, or random
+      const double f = -2.5 * (x + n);
+      widest = std::max(widest, std::abs(f));
+      saturated += std::abs(f) > level;
+      x += 0.2 * a * std::clamp(f, -level, level);
+      seen = std::max(seen, std::abs(x));
+    }
+  }
+  EXPECT_GT(saturated, 0);
+  EXPECT_LE(widest, 2.0 * level);
+  EXPECT_LE(seen, c.bounds(0));
+  EXPECT_GT(seen, 0.5 * c.bounds(0));
+}
+
+TEST(Comparison, SectorBoundNeedsAnInputGainAndAFactorOfAtLeastOne) {
+  EXPECT_THROW(with_sector(saturated_loop(1.0), 0.5, 1.0), std::invalid_argument);
+  EXPECT_THROW(with_sector(saturated_loop(1.0), 1.0, 2.0), std::invalid_argument);  // no torque gain
+  EXPECT_NO_THROW(with_sector(saturated_loop(1.0), 1.0, 1.0));
 }
 
 TEST(Comparison, ShrinkingTheBoxNeverEnlargesTheBounds) {
