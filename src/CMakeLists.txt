@@ -57,6 +57,7 @@ target_link_libraries(shoal_control PUBLIC shoal_vehicle shoal_guidance PRIVATE 
 add_library(shoal_design
   design/uncertainty.cpp
   design/comparison.cpp
+  design/formation_model.cpp
   design/laws.cpp
   design/path_following_model.cpp
   design/verify.cpp

@@ -1,10 +1,9 @@
-# A small box, the one formation keeping is certified on
-# (models/gains/small_box.yaml): a two-hundredth of paper_auv.yaml's
-# half-widths (+-0.025 % on mass and inertia, +-0.1 % on the hydrodynamic
-# derivatives, speed 1.4995-1.5005 m/s, curvature up to 0.0006 1/m,
-# side-slip bounds 0.0001 for the laws that assume them), and a hundredth
-# of the simulation's measurement-error bounds. On the reduced box (ten
-# times wider) formation keeping does not certify (docs/design.md).
+# A small box, the one avoidance in formation and formation keeping are
+# certified on (models/gains/small_box.yaml, with path following): a
+# two-hundredth of paper_auv.yaml's half-widths (+-0.025 % on mass and
+# inertia, +-0.1 % on the hydrodynamic derivatives, speed 1.4995-1.5005
+# m/s, curvature up to 0.0006 1/m) and a hundredth of the simulation's
+# measurement-error bounds. The side-slip bounds are gathering's only.
 coefficients:
   m: 0.00025
   Iz: 0.00025
@@ -34,6 +33,6 @@ gathering:               # initial offset from the slot, m
   along: 60
   across: 40
 avoidance_geometry: [0.3, 0.8]   # -d(s)/d(u_f - u_l): cos of the line of sight to the leader (0.51 at the slot)
-side_slip:               # ASSUMED by formation keeping and gathering (not by path following or avoidance); `verify` measures them
+side_slip:               # ASSUMED by gathering only (the other laws have the sway in their models); `verify` measures them
   rate: 0.001              # |beta'|, rad/s
   acceleration: 0.002      # |beta''|, rad/s^2

@@ -227,9 +227,13 @@ void verify_command(const DesignOptions& o) {
                            x.observed, x.certified, x.ratio(), x.exceeded() ? "  EXCEEDED" : ""));
       vars.push_back({{"name", x.name}, {"observed", x.observed}, {"certified", x.certified}, {"ratio", x.ratio()}});
     }
-    for (const auto& x : v.assumptions)
+    ordered_json assumed = ordered_json::array();
+    for (const auto& x : v.assumptions) {
       rep.line(fmt::format("  assumed  {:<18} observed {:<10.4g} assumed {:<10.4g}{}", x.name, x.observed, x.certified,
                            x.exceeded() ? "  (assumption violated)" : ""));
+      assumed.push_back({{"name", x.name}, {"observed", x.observed}, {"assumed", x.certified}});
+    }
+    j["assumptions"] = assumed;
     j["bounds_hold"] = v.passed();
     j["assumptions_hold"] = assumptions_hold;
     j["passed"] = v.passed() && assumptions_hold;

@@ -38,6 +38,11 @@ void FormationKeeper::reset() {
   ds_ = dtheta_ = 0;
 }
 
+void FormationKeeper::resume(double z_s, double z_theta) {
+  n_samples_ = 0;
+  z_s_ = z_s, z_theta_ = z_theta;
+}
+
 void FormationKeeper::observe(double s_measured, double theta_measured) {
   if (n_samples_ == kMaxMemory) return;  // more than mu samples: extra ones are ignored
   s_samples_[n_samples_] = s_measured - slot_.distance;

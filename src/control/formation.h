@@ -55,6 +55,11 @@ class FormationKeeper {
   double distance_error() const { return ds_; }
   double bearing_error() const { return dtheta_; }
   void reset();  // observers to zero, samples cleared (on entering the mode)
+  // Samples cleared and the rate observers at these values: a keeper taken
+  // up with its memory (the certificate's model starts from any such state).
+  void resume(double z_s, double z_theta);
+  double distance_observer() const { return z_s_; }
+  double bearing_observer() const { return z_theta_; }
 
  private:
   const vehicle::Params* params_;

@@ -15,7 +15,7 @@
 //   gathering:               # initial error set the gathering certificate starts from
 //     along: 60  across: 40  # m, follower's offset from its slot along / across the leader's course
 //   avoidance_geometry: [0.3, 0.8]  # d(s)/d(speed difference) on paths parallel to the leader's
-//   side_slip:               # ASSUMED by formation keeping and gathering (verify measures them)
+//   side_slip:               # ASSUMED by gathering only (verify measures them)
 //     rate: 0.02             #   |beta'|, rad/s
 //     acceleration: 0.02     #   |beta''|, rad/s^2
 #include <cstdint>

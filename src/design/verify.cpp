@@ -339,7 +339,7 @@ RunResult run_path_following(const control::Gains& g, const UncertaintyBox& box,
   return r;
 }
 
-// --- Formation keeping: ds, dtheta (model states ds, dV, dtheta, dpsi, r, F, G, z_s, z_theta) ---
+// --- Formation keeping: ds, dV, dtheta, dpsi, r, v (model states these, F, G, z_s, z_theta) ---
 
 RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& cert,
                         const RunDraw& d, const VerifyOptions& o, std::uint64_t noise_seed) {
@@ -359,8 +359,9 @@ RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, cons
   control::BoundedNoise leader_noise(noise_seed);
 
   // Initial condition: the leader on its path at u_d; the follower at
-  // s = s* + ds, theta = theta* + dtheta, heading (= course, v = 0) the
-  // leader's course + dpsi, speed the leader's + dV, yaw rate r. F, G (the
+  // s = s* + ds, theta = theta* + dtheta, course the leader's + dpsi (its
+  // heading less the side-slip of its sway v), speed the leader's + dV, yaw
+  // rate r. F, G (the
   // held feedback) and the observers z_s, z_theta are controller internals:
   // they start at their natural zero (a fresh keeper: its first period holds
   // the feedforward only, the observers are 0).
@@ -372,8 +373,9 @@ RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, cons
     const double theta = slot.bearing + initial(d, cert, "dtheta");
     xf.x = xl.x - s * std::cos(theta + course_f);
     xf.y = xl.y - s * std::sin(theta + course_f);
-    xf.psi = course_f;
     xf.u = xl.u + initial(d, cert, "dV");
+    xf.v = initial(d, cert, "v");
+    xf.psi = course_f - control::side_slip(xf.u, xf.v);
     xf.r = initial(d, cert, "r");
   }
 
@@ -385,8 +387,15 @@ RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, cons
     const double t = double(k) * h;
     {
       const control::RelativePose rp = control::relative_pose(xl, xf);
-      const double seen[2] = {rp.s - slot.distance, control::modulo_pi(rp.theta - slot.bearing)};
-      for (int i = 0; i < 2; ++i) {
+      // The follower's speed and course against the nominal motion along the lane.
+      const double course = xf.psi + control::side_slip(xf.u, xf.v);
+      const double seen[6] = {rp.s - slot.distance,
+                              xf.u - d.speed,
+                              control::modulo_pi(rp.theta - slot.bearing),
+                              control::wrap_angle(course - path.heading(leader_law.target_s())),
+                              xf.r,
+                              xf.v};
+      for (int i = 0; i < 6; ++i) {
         r.see_from_start(i, seen[i]);
         if (t >= o.settle) r.see(i, seen[i]);
       }
@@ -618,7 +627,7 @@ RunResult run_gathering(const control::Gains& g, const UncertaintyBox& box, cons
 std::vector<std::string> reported_states(Law law) {
   switch (law) {
     case Law::path_following: return {"s1", "du", "y1", "psi", "dr", "v"};
-    case Law::formation: return {"ds", "dtheta"};
+    case Law::formation: return {"ds", "dV", "dtheta", "dpsi", "r", "v"};
     case Law::avoidance: return {"s1", "du", "ds", "y1", "psi", "dr", "v"};
     case Law::gathering: return {};
   }
@@ -668,9 +677,9 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
     for (const std::string& n : names)
       rep.variables.push_back({n + " (from t=0)", 0.0, cert.transient(index_of(cert, n))});
   if (law == Law::gathering) rep.variables.push_back({"periods", 0.0, double(cert.periods)});
-  // Path following and avoidance have the sway in their states: they assume
-  // nothing about the side-slip.
-  if (law == Law::formation || law == Law::gathering) {
+  // Path following, avoidance and formation keeping have the sway in their
+  // states: they assume nothing about the side-slip.
+  if (law == Law::gathering) {
     rep.assumptions.push_back({"beta_rate", 0.0, box.side_slip_rate});
     rep.assumptions.push_back({"beta_acceleration", 0.0, box.side_slip_acceleration});
   }

@@ -75,8 +75,8 @@ struct VerifyReport {
   int unreached = 0;
   // The side-slip bounds the certificates assume and do not prove
   // (box.side_slip_*), measured on the plant over whole runs, transients
-  // included, for formation keeping and gathering (path following and
-  // avoidance have the sway in their states): beta_rate |beta'|,
+  // included, for gathering (path following, avoidance and formation
+  // keeping have the sway in their states): beta_rate |beta'|,
   // beta_acceleration |beta''| (the change of beta' over each period). Not
   // counted in `exceedances`.
   std::vector<VariableReport> assumptions;

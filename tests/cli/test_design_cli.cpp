@@ -96,23 +96,43 @@ TEST(DesignCli, VerifyPathFollowingHoldsFromTheEdgeOfTheSet) {
 }
 
 // The small box's gains (models/gains/small_box.yaml, written by `synth` on
-// models/uncertainty/paper_auv_small.yaml): path following and avoidance in
-// formation are certified there, formation keeping and gathering are not.
+// models/uncertainty/paper_auv_small.yaml): path following, formation
+// keeping and avoidance in formation are certified there, gathering is not.
 const std::string kSmallBox = kRoot + "/models/gains/small_box.yaml";
 
 TEST(DesignCli, SmallBoxCertificatesRecheck) {
   const auto r = run_shoal("design check " + kSmallBox + " --json");
-  EXPECT_EQ(r.code, 1) << r.err;  // two laws do not certify
+  EXPECT_EQ(r.code, 1) << r.err;  // gathering does not certify
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["laws"].size(), 4u) << r.out;
-  for (int i : {0, 2}) {
+  for (int i : {0, 1, 2}) {
     EXPECT_TRUE(j["laws"][i]["valid"].get<bool>()) << j["laws"][i]["law"];
     EXPECT_TRUE(j["laws"][i]["ok"].get<bool>()) << j["laws"][i]["law"];
   }
+  EXPECT_EQ(j["laws"][1]["law"], "formation");
+  EXPECT_GT(j["laws"][1]["bounds"]["ds"].get<double>(), 0.0);
   EXPECT_EQ(j["laws"][2]["law"], "avoidance");
   EXPECT_GT(j["laws"][2]["bounds"]["ds"].get<double>(), 0.0);
-  EXPECT_FALSE(j["laws"][1]["valid"].get<bool>());
+  EXPECT_EQ(j["laws"][3]["law"], "gathering");
   EXPECT_FALSE(j["laws"][3]["valid"].get<bool>());
+}
+
+// Formation keeping has the sway in its model too (design/formation_model.cpp):
+// no side-slip assumption, and no error above its bound in steady state
+// (from the entry time) or from t = 0.
+TEST(DesignCli, VerifyFormationFindsNoErrorAboveItsBound) {
+  const auto r = run_shoal("design verify " + kSmallBox + " --law formation --runs 200 --json");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& law = j["laws"][0];
+  EXPECT_TRUE(law["bounds_hold"].get<bool>()) << r.out;
+  EXPECT_TRUE(law["assumptions_hold"].get<bool>()) << r.out;
+  EXPECT_EQ(law["assumptions"].size(), 0u) << r.out;
+  ASSERT_EQ(law["variables"].size(), 12u);  // ds dV dtheta dpsi r v, in steady state and from t = 0
+  for (const auto& v : law["variables"]) {
+    EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>()) << v["name"];
+    EXPECT_GT(v["observed"].get<double>(), 0.0) << v["name"];
+  }
 }
 
 // Avoidance in formation, like path following, has the sway in its model

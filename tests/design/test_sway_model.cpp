@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "control/avoidance.h"
+#include "control/formation.h"
+#include "control/saturation.h"
 #include "control/gains.h"
 #include "control/path_following.h"
 #include "design/laws.h"
@@ -185,6 +187,87 @@ TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction
     missed += off;
   }
   expect_linear_part_carries_the_motion("avoidance", m.states, worst_ratio, missed, moved);
+}
+
+
+// The same for formation keeping on the small box, where it is certified:
+// the leader straight at u_d (its errors zero), the follower at the slot
+// with errors drawn inside half the certificate's bounds, the keeper
+// resumed with its observers and the held force and torque the state says.
+// One period of mu samples on the plant (nominal and box corners) against
+// the model's prediction A x.
+TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction) {
+  const control::Gains g = control::load_gains(kRoot + "/models/gains/small_box.yaml");
+  const vehicle::Params nominal = vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml");
+  const UncertaintyBox box = load_uncertainty(kRoot + "/models/uncertainty/paper_auv_small.yaml", nominal);
+  const LawCertificate leader = certify(path_following_model(g, box));
+  ASSERT_TRUE(leader.valid) << leader.reason;
+  const SampledModel m = formation_model(g, box, leader);
+  const LawCertificate cert = certify(m);
+  ASSERT_TRUE(cert.valid) << cert.reason;
+  const auto n = static_cast<Eigen::Index>(m.states.size());
+  ASSERT_EQ(n, 10);
+  const double V = box.speed.mid(), h = g.h;
+  const int mu = g.formation.mu;
+  const control::Slot slot = control::Slot::left();
+  const vehicle::Integrator leader_plant(nominal);
+
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::VectorXd worst_ratio = Eigen::VectorXd::Zero(n), moved = Eigen::VectorXd::Zero(n),
+                  missed = Eigen::VectorXd::Zero(n);
+  for (std::uint64_t corner : {std::uint64_t{0}, std::uint64_t{0x1555}, std::uint64_t{0x0aaa}, ~std::uint64_t{0}}) {
+    const vehicle::Params plant = corner == 0 ? nominal : box.corner(corner);
+    const vehicle::Integrator follower_plant(plant);
+    Eigen::MatrixXd A, E;
+    m.step({1 / plant.m_u(), 1 / plant.m_r()}, A, E);
+    for (int draw = 0; draw < 100; ++draw) {
+      Eigen::VectorXd x0(n);
+      for (Eigen::Index i = 0; i < n; ++i) x0(i) = 0.5 * cert.bounds(i) * unit(rng);
+      vehicle::State xl;
+      xl.x = 300, xl.u = V;
+      vehicle::State xf;
+      const double s = slot.distance + x0(0), theta = slot.bearing + x0(2), course = x0(3);
+      xf.x = xl.x - s * std::cos(theta + course);
+      xf.y = xl.y - s * std::sin(theta + course);
+      xf.u = V + x0(1);
+      xf.r = x0(4);
+      xf.v = x0(5);
+      xf.psi = course - control::side_slip(xf.u, xf.v);
+      control::FormationKeeper keeper(nominal, g, slot);
+      keeper.resume(x0(8), x0(9));
+      vehicle::Input in, leader_in;
+      in.F = vehicle::d_u(nominal, xf.u, xf.v) + x0(6);
+      in.G = vehicle::d_r(nominal, xf.u, xf.v, xf.r) + x0(7);
+      leader_in.F = vehicle::d_u(nominal, xl.u, 0);
+      for (int nu = 0; nu < mu; ++nu) {
+        xl = leader_plant.advance(xl, leader_in, h / mu);
+        xf = follower_plant.advance(xf, in, h / mu);
+        const control::RelativePose rp = control::relative_pose(xl, xf);
+        keeper.observe(rp.s, rp.theta);
+      }
+      const control::Command c = keeper.update(xf);
+      ASSERT_FALSE(c.saturated);
+      const control::RelativePose rp = control::relative_pose(xl, xf);
+      Eigen::VectorXd got(n);
+      got << rp.s - slot.distance, xf.u - V, control::modulo_pi(rp.theta - slot.bearing),
+          xf.psi + control::side_slip(xf.u, xf.v), xf.r, xf.v, c.feedback_force, c.feedback_torque,
+          keeper.distance_observer(), keeper.bearing_observer();
+      const Eigen::VectorXd off = (got - A * x0).cwiseAbs();
+      const Eigen::VectorXd w = m.remainder(x0.cwiseAbs());
+      ASSERT_TRUE(w.allFinite());
+      for (Eigen::Index i = 0; i < n; ++i) {
+        EXPECT_LE(off(i), w(i) + 1e-12) << m.states[static_cast<std::size_t>(i)] << " corner " << corner << " draw "
+                                        << draw;
+        worst_ratio(i) = std::max(worst_ratio(i), off(i) / std::max(w(i), 1e-300));
+      }
+      if (corner == 0) {
+        moved += (got - x0).cwiseAbs();
+        missed += off;
+      }
+    }
+  }
+  expect_linear_part_carries_the_motion("formation keeping", m.states, worst_ratio, missed, moved);
 }
 
 }  // namespace

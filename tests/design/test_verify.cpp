@@ -50,14 +50,14 @@ LawCertificate hand_made(Law law, const std::vector<std::string>& states, const 
 }
 
 const std::vector<std::string> kPathStates = {"s1", "du", "y1", "psi", "dr", "v", "beta_step"};
-const std::vector<std::string> kFormationStates = {"ds", "dV", "dtheta", "dpsi", "r", "F", "G", "z_s", "z_theta"};
+const std::vector<std::string> kFormationStates = {"ds", "dV", "dtheta", "dpsi", "r", "v", "F", "G", "z_s", "z_theta"};
 const std::vector<std::string> kAvoidanceStates = {"s1", "du", "y1", "psi", "dr", "v", "beta_step", "ds"};
 const std::vector<std::string> kGatheringStates = {"du", "chi", "r"};
 
 // Initial errors on the edge of the hand-made absorbing sets (the formation's
 // F, G, z_s, z_theta are controller internals: verify starts them at zero).
 const std::vector<double> kPathStart = {2, 0.2, 2, 0.1, 0.01, 0.05, 0.002};
-const std::vector<double> kFormationStart = {1, 0.1, 0.05, 0.05, 0.01, 10, 10, 0.1, 0.1};
+const std::vector<double> kFormationStart = {1, 0.1, 0.05, 0.05, 0.01, 0.005, 10, 10, 0.1, 0.1};
 const std::vector<double> kAvoidanceStart = {1, 0.1, 1, 0.05, 0.01, 0.05, 0.002, 1};
 const std::vector<double> kGatheringStart = {0.05, 0.05, 0.01};
 
@@ -72,7 +72,7 @@ std::vector<LawCertificate> certificates(double scale, int periods) {
   return {
       hand_made(Law::path_following, kPathStates, kPathStart, times({1, 0.1, 1.5, 0.05, 0.01, 0.1, 0.05})),
       hand_made(Law::formation, kFormationStates, kFormationStart,
-                times({1.5, 1, 0.15, 1, 1, 1e3, 1e3, 1, 1})),
+                times({1.5, 1, 0.15, 1, 1, 1, 1e3, 1e3, 1, 1})),
       hand_made(Law::avoidance, kAvoidanceStates, kAvoidanceStart, times({1, 0.1, 0.5, 0.02, 0.01, 0.1, 0.05, 1})),
       hand_made(Law::gathering, kGatheringStates, kGatheringStart, times({1, 1, 1}), periods),
   };
@@ -194,9 +194,9 @@ TEST(Verify, GenerousBoundsPass) {
     EXPECT_EQ(r.runs, o.runs);
     for (const VariableReport& v : r.variables) EXPECT_GT(v.observed, 0) << v.name;
     // The side-slip assumptions are measured (not part of the exceedances):
-    // beta' and beta'' for the laws that assume them; path following and
-    // avoidance have the sway in their states and assume nothing.
-    const bool sway_state = cert.law == Law::path_following || cert.law == Law::avoidance;
+    // beta' and beta'' for gathering, which assumes them; the other laws
+    // have the sway in their states and assume nothing.
+    const bool sway_state = cert.law != Law::gathering;
     const std::size_t expected = sway_state ? 0u : 2u;
     ASSERT_EQ(r.assumptions.size(), expected);
     if (expected > 0) {

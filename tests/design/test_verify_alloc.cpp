@@ -41,7 +41,7 @@ TEST(VerifyAllocation, AllocationsDoNotGrowWithTheDuration) {
       load_uncertainty(std::string(SHOAL_SOURCE_DIR) + "/models/uncertainty/paper_auv.yaml", nominal).scaled(0.25);
   const std::vector<LawCertificate> certs = {
       identity_certificate(Law::path_following, {"s1", "du", "y1", "psi", "dr", "v", "beta_step"}, 0.1, 0),
-      identity_certificate(Law::formation, {"ds", "dV", "dtheta", "dpsi", "r", "F", "G", "z_s", "z_theta"}, 0.01,
+      identity_certificate(Law::formation, {"ds", "dV", "dtheta", "dpsi", "r", "v", "F", "G", "z_s", "z_theta"}, 0.01,
                            0),
       identity_certificate(Law::avoidance, {"s1", "du", "y1", "psi", "dr", "v", "beta_step", "ds"}, 0.1, 0),
       // Gathering stops on arrival: a start far outside reach keeps it going
