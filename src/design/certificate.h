@@ -72,6 +72,10 @@ struct LawCertificate {
 
   // The certified bound on the state named `name` (throws if not a state).
   double bound(const std::string& name) const;
+  // The bound that holds at every sample from the start set on: for a
+  // window certificate the larger of its window and transient bounds (a
+  // leader's errors, as the followers' certificates take them).
+  double bound_from_start(const std::string& name) const;
   // A point on the edge of the absorbing set (every block at its bound, the
   // direction inside each 2-block given by `angles`, one per block), in e.
   Eigen::VectorXd edge_point(const std::vector<double>& angles) const;

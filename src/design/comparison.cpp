@@ -75,6 +75,15 @@ double LawCertificate::bound(const std::string& name) const {
   throw std::out_of_range(fmt::format("{} certificate has no state '{}'", law_name(law), name));
 }
 
+double LawCertificate::bound_from_start(const std::string& name) const {
+  const double b = bound(name);
+  if (!window) return b;
+  for (std::size_t i = 0; i < states.size(); ++i)
+    if (states[i] == name && static_cast<Eigen::Index>(i) < transient.size())
+      return std::max(b, transient(static_cast<Eigen::Index>(i)));
+  return b;
+}
+
 Eigen::VectorXd LawCertificate::edge_point(const std::vector<double>& angles) const {
   Eigen::VectorXd v(T.rows());
   int at = 0;

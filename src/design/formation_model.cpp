@@ -76,7 +76,10 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
   // (the right slot is its mirror image: the same bounds).
   const double phi = std::atan2(-slot.distance * std::sin(slot.bearing), -slot.distance * std::cos(slot.bearing));
   const double cphi = std::cos(phi), sphi = std::sin(phi), s_star = slot.distance;
-  const double leader_du = leader.bound("du"), leader_psi = leader.bound("psi");
+  // The leader's errors at every sample: a window certificate's transient
+  // bound holds from t = 0, its window bound only after the entry time.
+  auto leader_bound = [&leader](const char* name) { return leader.valid ? leader.bound_from_start(name) : kInf; };
+  const double leader_du = leader_bound("du"), leader_psi = leader_bound("psi");
   const double u_hi = box.speed.hi + leader_du;
   m.noise = Eigen::VectorXd(nn);
   m.noise << Eigen::VectorXd::Constant(mu, box.measurement.distance), Eigen::VectorXd::Constant(mu, box.measurement.bearing),
@@ -88,12 +91,16 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
   m.force_sat = g.saturation.force;
   m.torque_sat = g.saturation.torque;
   m.force_gain = 0, m.torque_gain = 1;  // F and G are pure feedback over the drag cancellation
-  // The handover set must contain the absorbing set, or the follower would gather again.
+  // Inside the set the follower never falls back to gathering (beyond 4
+  // times the handover thresholds, sim/formation.cpp). (The converse, a
+  // start set containing the handover set, is not shown: docs/design.md.)
   m.limits = {{zDs, 4 * g.gathering.handover_ds}, {zTh, 4 * g.gathering.handover_dtheta}};
   m.subsystems = {kX};
   m.lifts = {100, 200};
   m.window_lifts = {100, 400};
-  if (!co.usable()) {
+  // Nothing to certify without a leader certificate, or (the model's
+  // nominal motion is a straight lane) for a leader on arcs.
+  if (!co.usable() || !std::isfinite(leader_du) || !std::isfinite(leader_psi) || box.leader_curvature > 0) {
     m.params = {co.a_u, co.a_r};
     m.nominal = {co.a_u.mid(), co.a_r.mid()};
     m.step = [nn](const std::vector<double>&, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
@@ -183,19 +190,24 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
     E = c.E + fu * c.E_force + fr * c.E_torque;
   };
 
-  // How fast the leader's held errors can move: its speed error by its
-  // feedback force and drag mismatch, its course error by its dr bound.
-  const double leader_v = leader.bound("v");
-  const double leader_du_rate =
-      co.a_u.hi * (leader.force_share * g.saturation.force + co.dX_uu * u_hi * u_hi + co.dX_vv * leader_v * leader_v);
-  const double leader_psi_rate = leader.bound("dr");
+  // How fast the leader's held errors can move inside a period: its speed
+  // error by its feedback force and the drag mismatch; its course error by
+  // its course rate, which is bounded at the samples (its dr) and moves in
+  // between by its torque's effect (leader_course_drift).
+  const double leader_v = leader_bound("v");
+  const double leader_du_rate = co.a_u.hi * (leader.force_share * g.saturation.force + co.dX_uu * u_hi * u_hi +
+                                             (co.dX_vv + 4 * magnitude(co.x_vv)) * leader_v * leader_v);
+  const double leader_psi_rate =
+      leader_course_drift(co, u_hi, leader_bound("dr"), leader_v, leader_bound("beta_step"),
+                          leader.torque_share * g.saturation.torque, h);
   const double drift_s = h * (std::abs(cphi) * leader_du_rate + u_hi * std::abs(sphi) * leader_psi_rate);
   const double drift_t = h * (std::abs(sphi) * leader_du_rate + u_hi * std::abs(cphi) * leader_psi_rate) / s_star;
   const control::Saturation sat = g.saturation;
   const Eigen::VectorXd noise = m.noise;
   const double dV_box = deviation(box.speed, c.V);
-  m.remainder = [c, co, box, k, mu, sat, noise, cphi, sphi, s_star, leader_du, leader_psi, drift_s, drift_t,
-                 dV_box](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+  const double leader_slip = leader_v * leader_v / (2 * (box.speed.lo - leader_du));
+  m.remainder = [c, co, box, k, mu, sat, noise, cphi, sphi, s_star, leader_du, leader_psi, drift_s, drift_t, dV_box,
+                 leader_slip](const Eigen::VectorXd& e) -> Eigen::VectorXd {
     const Eigen::VectorXd bad = Eigen::VectorXd::Constant(kX, kInf);
     // The plant sees the saturated feedback, whatever the raw F and G (a sector bound).
     const double F = std::min(e(xF), sat.force), G = std::min(e(xG), sat.torque);
@@ -219,10 +231,14 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
       const double slip_speed = vi * vi / (2 * ui_lo);
       // Second-order geometry in the relative speed and course; the speed
       // range against the center's V; the leader's errors moving inside the period.
-      const double dv = env(zDV) + leader_du + slip_speed, dchi = env(zPs) + leader_psi;
-      const double second = dv * env(zTh) + ui_hi * (env(zTh) * env(zTh) + (env(zTh) + dchi) * (env(zTh) + dchi)) / 2;
+      // (The leader's speed error b multiplies its whole line-of-sight angle
+      // change, dtheta + dchi; its along-track speed is hypot(u_l, v_l).)
+      const double b = leader_du + leader_slip, dchi = env(zPs) + leader_psi;
+      const double dv = env(zDV) + slip_speed + b;
+      const double second = (env(zDV) + slip_speed) * env(zTh) + b * (env(zTh) + dchi) +
+                            ui_hi * (env(zTh) * env(zTh) + (env(zTh) + dchi) * (env(zTh) + dchi)) / 2;
       next.resize(kMoving);
-      next(zDs) = second + std::abs(cphi) * slip_speed + dV_box * std::abs(sphi) * env(zPs) + drift_s;
+      next(zDs) = second + std::abs(cphi) * (slip_speed + leader_slip) + dV_box * std::abs(sphi) * env(zPs) + drift_s;
       // u' from the held force, the drag mismatch and the drag's change
       // against the feedforward held from the sample.
       next(zDV) = co.a_u.hi * (co.dX_uu * ui_hi * ui_hi + co.dX_vv * vi * vi) +
@@ -238,7 +254,7 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
                                      co.q_vv.hi * vi * vi / ui_lo + v_dot * vi * vi / (ui_lo * ui_lo * ui_lo) +
                                      vi * u_dot / (ui_lo * ui_lo);
       next(zPs) = beta_rate_error;
-      next(zTh) = (second + std::abs(sphi) * slip_speed + dV_box * std::abs(cphi) * env(zPs) +
+      next(zTh) = (second + std::abs(sphi) * (slip_speed + leader_slip) + dV_box * std::abs(cphi) * env(zPs) +
                    ((std::abs(sphi) * dv + ui_hi * std::abs(cphi) * dchi) / s_star) * env(zDs)) /
                       (s_star - env(zDs)) +
                   beta_rate_error + drift_t;

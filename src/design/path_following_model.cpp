@@ -252,7 +252,7 @@ Linearization linearization(const Coefficients& co, const UncertaintyBox& box, d
 // speed error moves.
 struct LeaderTerms {
   double du = 0, psi = 0, y1 = 0, v = 0, du_rate = 0;
-  double psi_rate = 0;  // its course error's rate bound (the law's dr)
+  double psi_rate = 0;  // its course error's rate bound over a period (leader_course_drift)
 };
 
 // Avoidance: ds is the distance error's part through the along-lane offset
@@ -486,17 +486,20 @@ SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box,
   var.k6 = g.path_following.k6;
   LeaderTerms lt;
   if (leader.valid) {
-    lt.du = leader.bound("du");
-    lt.psi = leader.bound("psi");
-    lt.y1 = leader.bound("y1");
-    lt.v = leader.bound("v");
-    lt.psi_rate = leader.bound("dr");
+    // At every sample from t = 0 (a window certificate's transient bounds).
+    lt.du = leader.bound_from_start("du");
+    lt.psi = leader.bound_from_start("psi");
+    lt.y1 = leader.bound_from_start("y1");
+    lt.v = leader.bound_from_start("v");
     // The leader's speed error moves by its feedback force, the drag
     // mismatch, and the drag's own change inside the period (against the
     // feedforward held from the sample): u' <= a (F + mismatch + 4 |X_vv|
     // v^2 + 2 |X_uu| u h u'), solved for u'.
     const Coefficients co(box);
     const double u = box.speed.hi + lt.du;
+    // Its course rate, over the period (bounded at the samples by its dr).
+    lt.psi_rate = leader_course_drift(co, u, leader.bound_from_start("dr"), lt.v, leader.bound_from_start("beta_step"),
+                                      leader.torque_share * g.saturation.torque, g.h);
     const double drag = co.a_u.hi * magnitude(co.x_uu) * 2 * u * g.h;
     lt.du_rate = drag < 1 ? co.a_u.hi *
                                 (leader.force_share * g.saturation.force + co.dX_uu * u * u + co.dX_vv * lt.v * lt.v +

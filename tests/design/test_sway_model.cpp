@@ -193,9 +193,10 @@ TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction
 // The same for formation keeping on the small box, where it is certified:
 // the leader straight at u_d (its errors zero), the follower at the slot
 // with errors drawn inside half the certificate's bounds, the keeper
-// resumed with its observers and the held force and torque the state says.
-// One period of mu samples on the plant (nominal and box corners) against
-// the model's prediction A x.
+// resumed with its observers and the held force and torque the state says,
+// the nominal speed at the ends and the center of the box's range. One
+// period of mu samples on the plant (nominal and box corners) against the
+// model's prediction A x.
 TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction) {
   const control::Gains g = control::load_gains(kRoot + "/models/gains/small_box.yaml");
   const vehicle::Params nominal = vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml");
@@ -207,7 +208,7 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
   ASSERT_TRUE(cert.valid) << cert.reason;
   const auto n = static_cast<Eigen::Index>(m.states.size());
   ASSERT_EQ(n, 10);
-  const double V = box.speed.mid(), h = g.h;
+  const double h = g.h;
   const int mu = g.formation.mu;
   const control::Slot slot = control::Slot::left();
   const vehicle::Integrator leader_plant(nominal);
@@ -222,6 +223,8 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
     Eigen::MatrixXd A, E;
     m.step({1 / plant.m_u(), 1 / plant.m_r()}, A, E);
     for (int draw = 0; draw < 100; ++draw) {
+      // The nominal speed at both ends of the box's range and at its center.
+      const double V = draw % 3 == 0 ? box.speed.lo : draw % 3 == 1 ? box.speed.hi : box.speed.mid();
       Eigen::VectorXd x0(n);
       for (Eigen::Index i = 0; i < n; ++i) x0(i) = 0.5 * cert.bounds(i) * unit(rng);
       vehicle::State xl;
