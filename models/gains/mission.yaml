@@ -212,7 +212,7 @@ certificate:
       torque_share: 0
     gathering:
       valid: false
-      reason: "the inner loops' feedback leaves its sector at period 4 (force 0.23, torque 1.04 times the saturation level, the sector allows 1); under a sector bound of 2: the inner loops' feedback leaves its sector at period 34 (force 0.80, torque 2.02 times the saturation level, the sector allows 2); under a sector bound of 4: the errors leave the region where the remainder bounds hold"
+      reason: "the inner loops' feedback leaves its sector at period 4 (force 0.26, torque 1.18 times the saturation level, the sector allows 1); under a sector bound of 2: the inner loops' feedback leaves its sector at period 27 (force 0.75, torque 2.00 times the saturation level, the sector allows 2); under a sector bound of 4: the errors leave the region where the remainder bounds hold"
       lift: 1
       subdivisions: 1
       cuts: []
@@ -231,6 +231,6 @@ certificate:
         du: 0.0157970228096
         chi: 0.0289401142999
         r: 0.011953898367
-      force_share: 0.174857007177
-      torque_share: 0.772687666051
+      force_share: 0.197197059147
+      torque_share: 0.873331113554
       periods: 0

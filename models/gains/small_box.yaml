@@ -221,7 +221,7 @@ certificate:
         ds: 0.0689834806334
     gathering:
       valid: false
-      reason: "the inner loops' feedback leaves its sector at period 18 (force 0.34, torque 1.01 times the saturation level, the sector allows 1); under a sector bound of 2: the inner loops' feedback leaves its sector at period 38 (force 0.79, torque 2.00 times the saturation level, the sector allows 2); under a sector bound of 4: the errors leave the region where the remainder bounds hold"
+      reason: "the inner loops' feedback leaves its sector at period 18 (force 0.34, torque 1.02 times the saturation level, the sector allows 1); under a sector bound of 2: the inner loops' feedback leaves its sector at period 38 (force 0.79, torque 2.02 times the saturation level, the sector allows 2); under a sector bound of 4: the errors leave the region where the remainder bounds hold"
       lift: 1
       subdivisions: 1
       cuts: []
@@ -241,6 +241,6 @@ certificate:
         du: 0.000218625472347
         chi: 0.00846107701739
         r: 0.00344116970217
-      force_share: 0.327730966812
-      torque_share: 0.954734605954
+      force_share: 0.328669007122
+      torque_share: 0.967635268409
       periods: 0

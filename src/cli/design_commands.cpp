@@ -52,6 +52,7 @@ ordered_json law_json(const ds::LawCertificate& c) {
   j["bounds"] = b;
   j["force_share"] = c.force_share;
   j["torque_share"] = c.torque_share;
+  j["sector"] = {c.force_sector, c.torque_sector};  // 1, 1: saturation shown inactive
   if (c.law == ds::Law::gathering || c.window) j["periods"] = c.periods;
   if (c.window) {
     j["window"] = true;
@@ -69,7 +70,13 @@ std::string law_line(const ds::LawCertificate& c) {
   if (!c.valid) return s + ": " + c.reason;
   s += "; bounds:";
   for (std::size_t i = 0; i < c.states.size(); ++i) s += fmt::format(" {} {:.4g}", c.states[i], c.bounds(static_cast<Eigen::Index>(i)));
-  s += fmt::format("; feedback at most {:.0f} % / {:.0f} % of F_s / G_s", 100 * c.force_share, 100 * c.torque_share);
+  if (c.force_sector != 1 || c.torque_sector != 1)
+    s += fmt::format("; raw feedback at most {:.0f} % / {:.0f} % of F_s / G_s: saturation may be active, covered by a "
+                     "sector bound of {} / {}",
+                     100 * c.force_share * c.force_sector, 100 * c.torque_share * c.torque_sector, c.force_sector,
+                     c.torque_sector);
+  else
+    s += fmt::format("; feedback at most {:.0f} % / {:.0f} % of F_s / G_s", 100 * c.force_share, 100 * c.torque_share);
   if (c.law == ds::Law::gathering) s += fmt::format("; admissible set within {} periods", c.periods);
   if (c.window) {
     s += fmt::format("; window form: the bounds hold once {} consecutive samples are within them, reached within {} "

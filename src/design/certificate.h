@@ -13,6 +13,7 @@
 //     V_k+1 <= M V_k + c,  M = max over the box of |T A T^-1| >= 0,
 // and rho(M) < 1 gives the absorbing set V <= (I - M)^-1 c: a guaranteed
 // bound on every error variable (docs/design.md).
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,11 @@ struct LawCertificate {
 
   // The certified bound on the state named `name` (throws if not a state).
   double bound(const std::string& name) const;
+  // The largest feedback the plant receives, as a share of the saturation
+  // level (under a sector bound the raw feedback may exceed it, the applied
+  // one not).
+  double applied_force_share() const { return std::min(1.0, force_share * force_sector); }
+  double applied_torque_share() const { return std::min(1.0, torque_share * torque_sector); }
   // The bound that holds at every sample from the start set on: for a
   // window certificate the larger of its window and transient bounds (a
   // leader's errors, as the followers' certificates take them).

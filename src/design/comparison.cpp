@@ -364,6 +364,8 @@ SampledModel with_sector(SampledModel m, double force_sigma, double torque_sigma
     if (sigma == 1) return;
     if (param < 0 || static_cast<std::size_t>(param) >= m.params.size())
       throw std::invalid_argument(fmt::format("this law's {} has no sector bound (its input gain also carries feedforward)", what));
+    if (!(m.params[static_cast<std::size_t>(param)].lo > 0))
+      throw std::invalid_argument(fmt::format("the {} sector needs a positive input gain", what));
     m.params[static_cast<std::size_t>(param)].lo /= sigma;
     level *= sigma;
     stored = sigma;

@@ -195,22 +195,25 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
   // its course rate, which is bounded at the samples (its dr) and moves in
   // between by its torque's effect (leader_course_drift).
   const double leader_v = leader_bound("v");
-  const double leader_du_rate = co.a_u.hi * (leader.force_share * g.saturation.force + co.dX_uu * u_hi * u_hi +
+  const double leader_du_rate = co.a_u.hi * (leader.applied_force_share() * g.saturation.force + co.dX_uu * u_hi * u_hi +
                                              (co.dX_vv + 4 * magnitude(co.x_vv)) * leader_v * leader_v);
   const double leader_psi_rate =
       leader_course_drift(co, u_hi, leader_bound("dr"), leader_v, leader_bound("beta_step"),
-                          leader.torque_share * g.saturation.torque, h);
+                          leader.applied_torque_share() * g.saturation.torque, h);
   const double drift_s = h * (std::abs(cphi) * leader_du_rate + u_hi * std::abs(sphi) * leader_psi_rate);
   const double drift_t = h * (std::abs(sphi) * leader_du_rate + u_hi * std::abs(cphi) * leader_psi_rate) / s_star;
   const control::Saturation sat = g.saturation;
   const Eigen::VectorXd noise = m.noise;
   const double dV_box = deviation(box.speed, c.V);
   const double leader_slip = leader_v * leader_v / (2 * (box.speed.lo - leader_du));
+  const double max_speed = box.nominal.max_speed, c_h = h;
   m.remainder = [c, co, box, k, mu, sat, noise, cphi, sphi, s_star, leader_du, leader_psi, drift_s, drift_t, dV_box,
-                 leader_slip](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+                 leader_slip, max_speed, c_h](const Eigen::VectorXd& e) -> Eigen::VectorXd {
     const Eigen::VectorXd bad = Eigen::VectorXd::Constant(kX, kInf);
     // The plant sees the saturated feedback, whatever the raw F and G (a sector bound).
     const double F = std::min(e(xF), sat.force), G = std::min(e(xG), sat.torque);
+    // The law's top-speed clamp on the force must stay inactive.
+    if (F > co.hat_m_u * (max_speed - (box.speed.hi + e(zDV))) / c_h) return bad;
     Eigen::VectorXd z0(kZ);
     z0 << e.head(kMoving), F, G, e(zDV), e(zRt), e(zV), noise(2 * mu), noise(2 * mu + 1);
     const Eigen::VectorXd free_env = c.exp_abs * z0, free_moved = free_env - z0;

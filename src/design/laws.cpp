@@ -157,6 +157,8 @@ SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox
     if (!std::isfinite(v) || e(1) > 0.5 || e(0) > 0.5) return invalid(3);  // 0.5: within the model's u_top
     Eigen::VectorXd w(3);
     const double F = std::min(sat.force, std::abs(k.k2) * (e(0) + box.measurement.du));
+    // The law's top-speed clamp on the force must stay inactive.
+    if (F > box.nominal.m_u() * (box.nominal.max_speed - u_hi) / h) return invalid(3);
     const double Du = h * t.a_u.hi * (F + t.surge_mismatch(u_hi, v)), Dr = r - e(2);
     const double Dv = h * t.sway_rate(u_hi, v, r);
     const double r_w =
@@ -218,7 +220,8 @@ LawCertificate certify_gathering_in(const control::Gains& g, const UncertaintyBo
       int k = 0;
       for (;; ++k) {
         const Eigen::VectorXd e = V_to_e * V;
-        const double eps_u = e(0), eps_chi = e(1) + pf.bound("psi");
+        // The leader's errors at every sample (its transient bounds).
+        const double eps_u = e(0), eps_chi = e(1) + pf.bound_from_start("psi");
         const double room = gp.handover_dtheta - eps_chi;
         const double rho_h = room > 0 ? 0.999 * std::min(gp.handover_ds, slot.distance * std::sin(room)) : 0.0;
         if (k > 0 && std::hypot(a, c) <= rho_h) break;
@@ -236,8 +239,14 @@ LawCertificate certify_gathering_in(const control::Gains& g, const UncertaintyBo
             (speed - eps_u) * std::sin(std::max(0.0, los - eps_chi)) - (speed + eps_u) * std::sin(eps_chi);
         // The commands' rates for the next period.
         const double c_rate = v_max * std::min(1.0, std::sin(los + eps_chi));
-        rates->speed = gp.speed_gain * (std::abs(along_rate) + eps_u);
-        rates->course = L * c_rate / (L * L + c * c);
+        // |a'| is at most the fastest of the two ways the along offset
+        // moves (the worst-case progress above is the slowest), plus the
+        // leader's own speed error; the line of sight turns with c' and
+        // with the leader's course (its rate bound).
+        const double fastest = std::max(std::abs(along_rate), speed + eps_u - leader_speed * std::cos(eps_chi)) +
+                               pf.bound_from_start("du");
+        rates->speed = gp.speed_gain * (fastest + eps_u);
+        rates->course = L * c_rate / (L * L + c * c) + pf.bound_from_start("dr");
         const double force = feedback_level(inner.force_row, inner.force_noise, e),
                      torque = feedback_level(inner.torque_row, inner.torque_noise, e);
         if (force > inner.force_sat || torque > inner.torque_sat) {

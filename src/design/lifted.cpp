@@ -33,6 +33,13 @@ std::vector<std::vector<Interval>> sub_boxes(const SampledModel& model, int subd
   const std::size_t np = model.params.size();
   std::vector<int> cuts(np, S);
   for (std::size_t i = 0; i < np && i < model.cuts.size(); ++i) cuts[i] = S * std::max(1, model.cuts[i]);
+  // A sector-widened input gain stands for theta times the gain, theta
+  // changing every period: a union over its pieces would not hold.
+  auto whole = [&](int param, double sector) {
+    if (sector != 1 && param >= 0 && static_cast<std::size_t>(param) < np) cuts[static_cast<std::size_t>(param)] = 1;
+  };
+  whole(model.force_gain, model.force_sector);
+  whole(model.torque_gain, model.torque_sector);
   std::size_t boxes = 1;
   for (std::size_t i = 0; i < np; ++i) boxes *= static_cast<std::size_t>(cuts[i]);
   std::vector<std::vector<Interval>> out(boxes, std::vector<Interval>(np));

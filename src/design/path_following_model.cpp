@@ -499,10 +499,10 @@ SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box,
     const double u = box.speed.hi + lt.du;
     // Its course rate, over the period (bounded at the samples by its dr).
     lt.psi_rate = leader_course_drift(co, u, leader.bound_from_start("dr"), lt.v, leader.bound_from_start("beta_step"),
-                                      leader.torque_share * g.saturation.torque, g.h);
+                                      leader.applied_torque_share() * g.saturation.torque, g.h);
     const double drag = co.a_u.hi * magnitude(co.x_uu) * 2 * u * g.h;
     lt.du_rate = drag < 1 ? co.a_u.hi *
-                                (leader.force_share * g.saturation.force + co.dX_uu * u * u + co.dX_vv * lt.v * lt.v +
+                                (leader.applied_force_share() * g.saturation.force + co.dX_uu * u * u + co.dX_vv * lt.v * lt.v +
                                  4 * magnitude(co.x_vv) * lt.v * lt.v) /
                                 (1 - drag)
                           : kInf;

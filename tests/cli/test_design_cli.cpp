@@ -117,6 +117,29 @@ TEST(DesignCli, SmallBoxCertificatesRecheck) {
   EXPECT_FALSE(j["laws"][3]["valid"].get<bool>());
 }
 
+// A sector bound makes the input gain vary from period to period, so a
+// certificate cut into pieces of that gain (a union that holds only while
+// the gain stays in one piece) is refused, however the file is edited.
+TEST(DesignCli, SectorBoundCertificateCutIntoGainPiecesIsRefused) {
+  std::ifstream in(kSmallBox);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  std::string edited = std::regex_replace(text, std::regex(R"((\n    formation:\n(?:      .*\n)*?)      subdivisions: 1\n      cuts: \[1, 1\])"),
+                                          "$1      subdivisions: 4\n      cuts: [4, 4]");
+  ASSERT_NE(edited, text);
+  const std::string before = edited;
+  edited = std::regex_replace(edited, std::regex(R"((\n    formation:\n(?:      .*\n|        .*\n)*?      torque_share: [0-9.e-]+\n))"),
+                              "$1      sector: [1.01, 1.01]\n");
+  ASSERT_NE(edited, before);
+  const auto path = shoal::test::cli_scratch("sector_cut.yaml");
+  std::ofstream(path) << edited;
+  const auto r = run_shoal("design check " + path.string() + " --vehicle " + kRoot +
+                           "/models/vehicles/paper_auv.yaml --uncertainty " + kRoot +
+                           "/models/uncertainty/paper_auv_small.yaml");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.out.find("FAIL formation"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the stored cuts are not the model's"), std::string::npos) << r.out;
+}
+
 // Formation keeping has the sway in its model too (design/formation_model.cpp):
 // no side-slip assumption, and no error above its bound in steady state
 // (from the entry time) or from t = 0.
