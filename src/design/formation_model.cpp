@@ -24,7 +24,6 @@
 // the leader's errors moving inside the period) is a bounded rate in the
 // remainder, integrated with |e^(Z t)| <= e^(|Z| t).
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -57,7 +56,8 @@ struct Center {
   double V = 0, a_u = 0, a_r = 0, q_r = 0, q_v = 0, kappa_u = 0, rho_r = 0, rho_v = 0;
   Eigen::MatrixXd A, E, A_force, E_force, A_torque, E_torque;  // A(p) = A + (a_u/a_u_c - 1) A_force + ...
   Eigen::MatrixXd Z_abs, exp_abs;                              // kZ square: |Z| (input gains at the top), e^(|Z| h)
-  std::vector<Eigen::MatrixXd> int_abs;                        // mu + 1: integral of e^(|Z_zz| s) over [0, tau_nu], nu = 1..mu, then h
+  // Integrals of e^(|Z_zz| s) over [0, h nu / mu], nu = 1..mu (the last: the whole period).
+  std::vector<Eigen::MatrixXd> int_abs;
 };
 
 }  // namespace
