@@ -1,3 +1,8 @@
+// Gathering's model and certificate (practical stability: its inner loops,
+// still modelled with the sway bounded by invariance and the side-slip
+// assumed, and the approach's comparison system), and certify_all. The other
+// laws' models: path_following_model.cpp (path following, avoidance in
+// formation) and formation_model.cpp.
 #include "design/laws.h"
 
 #include <algorithm>
@@ -23,7 +28,6 @@ double half_width(const UncertaintyBox& b, double vehicle::Params::*f) {
 // What the box says about the quantities the models need.
 struct BoxTerms {
   Interval a_u, a_r;                // 1 / m_u, 1 / m_r
-  double m_r_nominal = 0;
   double m_ur_max = 0, yuv_min = 0;  // sway: |v| <= m_ur r / |Y_uv| (needs Y_uv < 0)
   double dX_uu = 0, dX_vv = 0, dN_uv = 0, dN_vv = 0, dN_ur = 0;
   double X_uu = 0, X_vv = 0, N_uv = 0, N_vv = 0, N_ur = 0, Y_uv = 0, Y_vv = 0;  // largest magnitudes
@@ -36,7 +40,6 @@ struct BoxTerms {
     const double mr_lo = b.lo.Iz - b.hi.N_rdot, mr_hi = b.hi.Iz - b.lo.N_rdot;
     a_u = {1 / mu_hi, 1 / mu_lo};
     a_r = {1 / mr_hi, 1 / mr_lo};
-    m_r_nominal = b.nominal.m_r();
     m_ur_max = b.hi.m - b.lo.Y_r;
     // Also Y_v|v| <= 0: cross-flow drag that pushed sideways would break the bound.
     sway_stable = b.hi.Y_uv < 0 && b.hi.Y_vv <= 0;
@@ -50,11 +53,6 @@ struct BoxTerms {
     dN_uv = half_width(b, &P::N_uv);
     dN_vv = half_width(b, &P::N_vv);
     dN_ur = half_width(b, &P::N_ur);
-  }
-  // Largest |1 - a_r m_r,nominal|: the share of beta'' the feedforward misses
-  // when the true yaw inertia differs from the model's.
-  double inertia_mismatch() const {
-    return std::max(std::abs(1 - a_r.lo * m_r_nominal), std::abs(1 - a_r.hi * m_r_nominal));
   }
   // Sway bound from the yaw-rate bound: with Y_uv < 0 the sway equation
   // m_v v' = -m_ur u r + Y_uv u v + Y_v|v| v|v| keeps |v| <= m_ur r / |Y_uv|.
