@@ -191,7 +191,8 @@ TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction
 
 
 // The same for formation keeping on the small box, where it is certified:
-// the leader straight at u_d (its errors zero), the follower at the slot
+// the leader straight on, its speed and course errors drawn inside its
+// certificate's bounds (the model's held disturbances), the follower at the slot
 // with errors drawn inside half the certificate's bounds, the keeper
 // resumed with its observers and the held force and torque the state says,
 // the nominal speed at the ends and the center of the box's range. One
@@ -211,6 +212,9 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
   const double h = g.h;
   const int mu = g.formation.mu;
   const control::Slot slot = control::Slot::left();
+  // The line of sight from leader to follower in the follower's course frame.
+  const double phi = std::atan2(-slot.distance * std::sin(slot.bearing), -slot.distance * std::cos(slot.bearing));
+  const double cphi = std::cos(phi), sphi = std::sin(phi);
   const vehicle::Integrator leader_plant(nominal);
 
   std::mt19937_64 rng(13);
@@ -227,8 +231,11 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
       const double V = draw % 3 == 0 ? box.speed.lo : draw % 3 == 1 ? box.speed.hi : box.speed.mid();
       Eigen::VectorXd x0(n);
       for (Eigen::Index i = 0; i < n; ++i) x0(i) = 0.5 * cert.bounds(i) * unit(rng);
+      // The leader straight on, with a speed and course error inside what
+      // its certificate allows at any sample (held: its feedforward only).
+      const double du_l = leader.bound_from_start("du") * unit(rng), psi_l = leader.bound_from_start("psi") * unit(rng);
       vehicle::State xl;
-      xl.x = 300, xl.u = V;
+      xl.x = 300, xl.u = V + du_l, xl.psi = psi_l;
       vehicle::State xf;
       const double s = slot.distance + x0(0), theta = slot.bearing + x0(2), course = x0(3);
       xf.x = xl.x - s * std::cos(theta + course);
@@ -256,7 +263,12 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
       got << rp.s - slot.distance, xf.u - V, control::modulo_pi(rp.theta - slot.bearing),
           xf.psi + control::side_slip(xf.u, xf.v), xf.r, xf.v, c.feedback_force, c.feedback_torque,
           keeper.distance_observer(), keeper.bearing_observer();
-      const Eigen::VectorXd off = (got - A * x0).cwiseAbs();
+      // Its errors enter as the held disturbances of ds' and dtheta': the
+      // relative velocity's parts along and across the line of sight.
+      Eigen::VectorXd noise = Eigen::VectorXd::Zero(E.cols());
+      noise(2 * mu) = -(cphi * du_l + V * sphi * psi_l);
+      noise(2 * mu + 1) = -(-sphi * du_l + V * cphi * psi_l) / slot.distance;
+      const Eigen::VectorXd off = (got - A * x0 - E * noise).cwiseAbs();
       const Eigen::VectorXd w = m.remainder(x0.cwiseAbs());
       ASSERT_TRUE(w.allFinite());
       for (Eigen::Index i = 0; i < n; ++i) {
