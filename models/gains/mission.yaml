@@ -212,25 +212,26 @@ certificate:
       torque_share: 0
     gathering:
       valid: false
-      reason: "the inner loops' feedback leaves its sector at period 4 (force 0.26, torque 1.18 times the saturation level, the sector allows 1); under a sector bound of 2: the inner loops' feedback leaves its sector at period 27 (force 0.75, torque 2.00 times the saturation level, the sector allows 2); under a sector bound of 4: the errors leave the region where the remainder bounds hold"
+      reason: "the inner loops' feedback leaves its sector at period 8 (force 0.25, torque 1.09 times the saturation level, the sector allows 1); under a sector bound of 2: the inner loops' feedback leaves its sector at period 27 (force 0.75, torque 2.00 times the saturation level, the sector allows 2); under a sector bound of 4: the errors leave the region where the remainder bounds hold"
       lift: 1
       subdivisions: 1
       cuts: []
       states: [du, chi, r]
-      blocks: [3]
+      blocks: [1, 2]
       T:
-        - [0.60978639605, -0.005257288985, -0.0311225874946]
-        - [0.00260107059356, 0.538339869765, 0.877705415665]
-        - [0.0167311955078, 0.10791745304, 0.997847378385]
+        - [1, 0, 0]
+        - [0, 2.28837675603, 4.46064458803]
+        - [-0, -1.3872632281e-16, 2.43567163371]
       M:
-        - [0.93719909227]
-      c: [0.000605182032322]
-      rho: 0.93719909227
-      absorbing: [0.0096365224728]
+        - [0.88126424551, 0]
+        - [0, 0.951310875459]
+      c: [0.000276377098025, 0.00232663274648]
+      rho: 0.951310875459
+      absorbing: [0.00232766727738, 0.0477854860439]
       bounds:
-        du: 0.0157970228096
-        chi: 0.0289401142999
-        r: 0.011953898367
-      force_share: 0.197197059147
-      torque_share: 0.873331113554
-      periods: 0
+        du: 0.00232766727738
+        chi: 0.0435723169271
+        r: 0.0196190181725
+      force_share: 0.227086744091
+      torque_share: 0.954682659231
+      periods: 8

@@ -243,4 +243,4 @@ certificate:
         r: 0.00344116970217
       force_share: 0.328669007122
       torque_share: 0.967635268409
-      periods: 0
+      periods: 18

@@ -203,7 +203,7 @@ double score(const LawCertificate& c) {
 
 }  // namespace
 
-LawCertificate certify(const SampledModel& model) {
+std::vector<LawCertificate> certificate_candidates(const SampledModel& model) {
   const auto n = static_cast<Eigen::Index>(model.states.size());
   Eigen::MatrixXd A, E, T;
   model.step(model.nominal, A, E);
@@ -223,6 +223,11 @@ LawCertificate certify(const SampledModel& model) {
   }
   for (int lift : model.lifts) tries.push_back(certify_lifted(model, lift, model.subdivisions));
   for (int lift : model.window_lifts) tries.push_back(certify_window(model, lift, model.subdivisions));
+  return tries;
+}
+
+LawCertificate certify(const SampledModel& model) {
+  const std::vector<LawCertificate> tries = certificate_candidates(model);
   std::size_t best = 0;
   for (std::size_t i = 1; i < tries.size(); ++i)
     if (score(tries[i]) < score(tries[best]) || (!tries[best].valid && !tries[i].valid && tries[i].rho < tries[best].rho))

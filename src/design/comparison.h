@@ -82,6 +82,9 @@ SampledModel with_sector(SampledModel model, double force_sigma, double torque_s
 // set by the monotone fixed point b = (I - M)^-1 c(b). The valid certificate
 // with the smallest bounds is kept.
 LawCertificate certify(const SampledModel& model);
+// Every certificate certify() tries, valid or not, in the order it tries
+// them (for a caller that needs another criterion than the smallest bounds).
+std::vector<LawCertificate> certificate_candidates(const SampledModel& model);
 // The same with a given T and blocks (re-verification of a stored certificate).
 LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T, const std::vector<int>& blocks);
 

@@ -173,17 +173,14 @@ SampledModel gathering_inner_model(const control::Gains& g, const UncertaintyBox
 
 namespace {
 
-// The approach for one sector bound sigma of the inner loops' saturation.
-LawCertificate certify_gathering_in(const control::Gains& g, const UncertaintyBox& box, double sigma) {
-  auto rates = std::make_shared<CommandRates>();
+// The approach for one sector bound sigma of the inner loops' saturation,
+// with one inner certificate (its T serves the whole approach).
+// A failed approach reports in `periods` the period it failed at.
+LawCertificate approach(const control::Gains& g, const UncertaintyBox& box, double sigma, const SampledModel& inner,
+                        LawCertificate cert, const std::shared_ptr<CommandRates>& rates, const LawCertificate& pf) {
   const control::GatheringParams& gp = g.gathering;
   const double h = g.h, L = gp.lookahead;
   const double v_max = box.speed.hi + gp.max_extra_speed;  // fastest the follower is asked to go
-  // The inner certificate for still commands (its T serves the whole
-  // approach), then the comparison system driven by the commands' rates.
-  const SampledModel inner = with_sector(gathering_inner_model(g, box, rates), sigma, sigma);
-  LawCertificate cert = certify(inner);
-  if (!cert.valid) return cert;
   // Along the approach the errors grow past the inner absorbing set, and
   // the linear comparison system holds only while the raw feedback stays
   // inside its sector (sigma times the saturation level; sigma = 1: no
@@ -191,13 +188,8 @@ LawCertificate certify_gathering_in(const control::Gains& g, const UncertaintyBo
   auto feedback_level = [&](const Eigen::RowVectorXd& row, const Eigen::RowVectorXd& noise, const Eigen::VectorXd& e) {
     return row.cwiseAbs().dot(e) + noise.cwiseAbs().dot(inner.noise);
   };
-  const LawCertificate pf = certify(path_following_model(g, box));
-  if (!pf.valid) {
-    cert.valid = false;
-    cert.reason = "needs a valid path-following certificate for the leader";
-    return cert;
-  }
   const std::vector<int> ones(3, 1);
+  cert.periods = 0;
   const Eigen::MatrixXd V_to_e = block_norm_map(cert.T.inverse(), ones, cert.blocks);
   const Eigen::MatrixXd T_to_V = block_norm_map(cert.T, cert.blocks, ones);
   Eigen::VectorXd c_noise;
@@ -226,6 +218,7 @@ LawCertificate certify_gathering_in(const control::Gains& g, const UncertaintyBo
         if (k > 200000) {
           cert.valid = false;
           cert.reason = "the gathering comparison system does not reach the admissible set";
+          cert.periods = k;
           return cert;
         }
         const double extra = std::min(gp.speed_gain * a, cap);
@@ -254,6 +247,7 @@ LawCertificate certify_gathering_in(const control::Gains& g, const UncertaintyBo
               "the sector allows {})",
               k,
               force / g.saturation.force, torque / g.saturation.torque, sigma);
+          cert.periods = k;
           return cert;
         }
         cert.force_share = std::max(cert.force_share, force / inner.force_sat);
@@ -262,6 +256,7 @@ LawCertificate certify_gathering_in(const control::Gains& g, const UncertaintyBo
         if (!w.allFinite()) {
           cert.valid = false;
           cert.reason = "the inner loops leave the region where their remainder bounds hold";
+          cert.periods = k;
           return cert;
         }
         V = M * V + c_noise + T_to_V * w;
@@ -277,13 +272,45 @@ LawCertificate certify_gathering_in(const control::Gains& g, const UncertaintyBo
 
 }  // namespace
 
+namespace {
+
+// The approach for one sector bound, tried with each valid one-period
+// inner certificate: the one with the smallest bounds for still commands
+// need not be the one that carries the approach (one block over both loops
+// lets the speed command's ramp inflate the course error's bound). The
+// first that reaches the admissible set, else the one that got furthest.
+LawCertificate certify_gathering_in(const control::Gains& g, const UncertaintyBox& box, double sigma,
+                                    const LawCertificate& pf) {
+  auto rates = std::make_shared<CommandRates>();
+  const SampledModel inner = with_sector(gathering_inner_model(g, box, rates), sigma, sigma);
+  LawCertificate furthest;
+  bool tried = false;
+  for (LawCertificate& c : certificate_candidates(inner)) {
+    if (!c.valid || c.lift != 1) continue;
+    LawCertificate r = approach(g, box, sigma, inner, std::move(c), rates, pf);
+    if (r.valid) return r;
+    if (!tried || r.periods > furthest.periods) furthest = std::move(r);
+    tried = true;
+  }
+  return tried ? furthest : certify(inner);
+}
+
+}  // namespace
+
 LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& box) {
+  const LawCertificate pf = certify(path_following_model(g, box));
+  if (!pf.valid) {
+    LawCertificate c;
+    c.law = Law::gathering;
+    c.reason = "needs a valid path-following certificate for the leader";
+    return c;
+  }
   // No saturation first; then sector bounds that let the feedback exceed
   // its level by 2 and 4 (the loops' gain then falls to a half, a quarter).
   LawCertificate first;
   std::string why;
   for (double sigma : {1.0, 2.0, 4.0}) {
-    LawCertificate c = certify_gathering_in(g, box, sigma);
+    LawCertificate c = certify_gathering_in(g, box, sigma, pf);
     if (c.valid) return c;
     why += sigma == 1.0 ? c.reason : fmt::format("; under a sector bound of {}: {}", sigma, c.reason);
     if (sigma == 1.0) first = std::move(c);
