@@ -69,6 +69,8 @@ bool parse_law(const std::string& name, Law* law) {
   return false;
 }
 
+std::string rho_refusal(double rho) { return fmt::format("rho(M) = {:.6f} >= 1: no robust dissipativity", rho); }
+
 double LawCertificate::bound(const std::string& name) const {
   for (std::size_t i = 0; i < states.size(); ++i)
     if (states[i] == name) return bounds(static_cast<Eigen::Index>(i));
@@ -294,7 +296,7 @@ LawCertificate certify_with(const SampledModel& model, const Eigen::MatrixXd& T,
   cert.absorbing = Eigen::VectorXd::Zero(nb);
   cert.bounds = Eigen::VectorXd::Zero(n);
   cert.c = c_noise;
-  if (!(cert.rho < 1)) return fail(fmt::format("rho(M) = {:.6f} >= 1: no robust dissipativity", cert.rho));
+  if (!(cert.rho < 1)) return fail(rho_refusal(cert.rho));
 
   const Eigen::MatrixXd I_minus_M = Eigen::MatrixXd::Identity(nb, nb) - cert.M;
   const auto lu = I_minus_M.partialPivLu();

@@ -129,7 +129,8 @@ struct LiftPowers {
 };
 LiftPowers lift_powers(const SampledModel& m, const std::vector<Interval>& box, int N);
 // A lifted certificate's frame: the states, T = I in unit blocks, lift N,
-// M = |A_c^N| and its rho; zero bounds (not yet valid).
+// M = |A_c^N| and its rho; zero bounds (not yet valid; with rho >= 1 its
+// reason already says so).
 LawCertificate lifted_frame(const SampledModel& m, const LiftPowers& p, int N);
 
 // The window certificate (design/window.cpp): with the same lifted
@@ -144,6 +145,9 @@ LawCertificate certify_window(const SampledModel& model, int periods, int subdiv
 // Block-wise norms of m: out(b, c) = || m(rows of block b, cols of block c) ||_2.
 Eigen::MatrixXd block_norm_map(const Eigen::MatrixXd& m, const std::vector<int>& row_blocks,
                                const std::vector<int>& col_blocks);
+
+// Why a comparison matrix with spectral radius rho >= 1 certifies nothing.
+std::string rho_refusal(double rho);
 
 // Spectral radius of a small square matrix.
 double spectral_radius(const Eigen::MatrixXd& M);

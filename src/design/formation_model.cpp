@@ -206,14 +206,14 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
   const Eigen::VectorXd noise = m.noise;
   const double dV_box = deviation(box.speed, c.V);
   const double leader_slip = leader_v * leader_v / (2 * (box.speed.lo - leader_du));
-  const double max_speed = box.nominal.max_speed, c_h = h;
+  const double max_speed = box.nominal.max_speed;
   m.remainder = [c, co, box, k, mu, sat, noise, cphi, sphi, s_star, leader_du, leader_psi, drift_s, drift_t, dV_box,
-                 leader_slip, max_speed, c_h](const Eigen::VectorXd& e) -> Eigen::VectorXd {
+                 leader_slip, max_speed, h](const Eigen::VectorXd& e) -> Eigen::VectorXd {
     const Eigen::VectorXd bad = Eigen::VectorXd::Constant(kX, kInf);
     // The plant sees the saturated feedback, whatever the raw F and G (a sector bound).
     const double F = std::min(e(xF), sat.force), G = std::min(e(xG), sat.torque);
     // The law's top-speed clamp on the force must stay inactive.
-    if (F > co.hat_m_u * (max_speed - (box.speed.hi + e(zDV))) / c_h) return bad;
+    if (F > co.hat_m_u * (max_speed - (box.speed.hi + e(zDV))) / h) return bad;
     Eigen::VectorXd z0(kZ);
     z0 << e.head(kMoving), F, G, e(zDV), e(zRt), e(zV), noise(2 * mu), noise(2 * mu + 1);
     const Eigen::VectorXd free_env = c.exp_abs * z0, free_moved = free_env - z0;

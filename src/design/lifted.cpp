@@ -84,6 +84,7 @@ LawCertificate lifted_frame(const SampledModel& m, const LiftPowers& p, int N) {
   cert.M = p.U.back();
   cert.rho = spectral_radius(cert.M);
   cert.absorbing = cert.bounds = Eigen::VectorXd::Zero(n);
+  if (!(cert.rho < 1)) cert.reason = rho_refusal(cert.rho);
   return cert;
 }
 
@@ -104,7 +105,7 @@ LawCertificate lifted_box(const SampledModel& model, const std::vector<Interval>
     cert.reason = std::move(why);
     return cert;
   };
-  if (!(cert.rho < 1)) return fail(fmt::format("rho(M) = {:.6f} >= 1: no robust dissipativity", cert.rho));
+  if (!(cert.rho < 1)) return cert;
   const auto lu = (Eigen::MatrixXd::Identity(n, n) - cert.M).partialPivLu();
 
   // From a bound `all` on every sample's errors: the per-period disturbance

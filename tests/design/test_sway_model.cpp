@@ -37,20 +37,45 @@ Eigen::VectorXd coordinates(const vehicle::Params& model, const guidance::Path& 
   return out;
 }
 
-// The linear part carries the motion: what it misses (the nonlinear terms)
-// is a small share of how far the errors move in a period. Prints the
-// figures next to the worst observed / remainder ratios.
-void expect_linear_part_carries_the_motion(const std::string& law, const std::vector<std::string>& states,
-                                           const Eigen::VectorXd& worst_ratio, const Eigen::VectorXd& missed,
-                                           const Eigen::VectorXd& moved) {
-  const auto n = static_cast<Eigen::Index>(states.size());
-  for (Eigen::Index i = 0; i < n; ++i) EXPECT_LT(missed(i), 0.02 * moved(i)) << law << " " << states[std::size_t(i)];
-  std::printf("%s, observed / remainder bound, worst per state:", law.c_str());
-  for (Eigen::Index i = 0; i < n; ++i) std::printf(" %s %.3f", states[std::size_t(i)].c_str(), worst_ratio(i));
-  std::printf("\n%s, missed / moved:", law.c_str());
-  for (Eigen::Index i = 0; i < n; ++i) std::printf(" %.4f", missed(i) / moved(i));
-  std::printf("\n");
-}
+// One model test's tally: from a start x0, the plant's state `got` after
+// one period lies within the model's remainder of its linear prediction,
+// state by state; the worst observed / remainder ratios are kept, and where
+// `counts`, how far the states moved and how much of it the linear part
+// missed.
+struct Tally {
+  explicit Tally(Eigen::Index n)
+      : worst_ratio(Eigen::VectorXd::Zero(n)), moved(Eigen::VectorXd::Zero(n)), missed(Eigen::VectorXd::Zero(n)) {}
+
+  void add(const SampledModel& m, const Eigen::VectorXd& x0, const Eigen::VectorXd& got,
+           const Eigen::VectorXd& predicted, bool counts, const std::string& where) {
+    const Eigen::VectorXd off = (got - predicted).cwiseAbs();
+    const Eigen::VectorXd w = m.remainder(x0.cwiseAbs());
+    ASSERT_TRUE(w.allFinite()) << where;
+    for (Eigen::Index i = 0; i < off.size(); ++i) {
+      EXPECT_LE(off(i), w(i) + 1e-12) << m.states[static_cast<std::size_t>(i)] << " " << where;
+      worst_ratio(i) = std::max(worst_ratio(i), off(i) / std::max(w(i), 1e-300));
+    }
+    if (counts) {
+      moved += (got - x0).cwiseAbs();
+      missed += off;
+    }
+  }
+
+  // The linear part carries the motion: what it misses (the nonlinear terms)
+  // is a small share of how far the errors move in a period. Prints the
+  // figures next to the worst observed / remainder ratios.
+  void expect_linear_part_carries_the_motion(const std::string& law, const std::vector<std::string>& states) const {
+    const auto n = static_cast<Eigen::Index>(states.size());
+    for (Eigen::Index i = 0; i < n; ++i) EXPECT_LT(missed(i), 0.02 * moved(i)) << law << " " << states[std::size_t(i)];
+    std::printf("%s, observed / remainder bound, worst per state:", law.c_str());
+    for (Eigen::Index i = 0; i < n; ++i) std::printf(" %s %.3f", states[std::size_t(i)].c_str(), worst_ratio(i));
+    std::printf("\n%s, missed / moved:", law.c_str());
+    for (Eigen::Index i = 0; i < n; ++i) std::printf(" %.4f", missed(i) / moved(i));
+    std::printf("\n");
+  }
+
+  Eigen::VectorXd worst_ratio, moved, missed;
+};
 
 TEST(SwayModel, OnePeriodOfThePlantLiesWithinTheRemainderOfTheLinearPrediction) {
   const control::Gains g = control::load_gains(kRoot + "/models/gains/mission.yaml");
@@ -66,8 +91,7 @@ TEST(SwayModel, OnePeriodOfThePlantLiesWithinTheRemainderOfTheLinearPrediction) 
 
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  Eigen::VectorXd worst_ratio = Eigen::VectorXd::Zero(7), moved = Eigen::VectorXd::Zero(7),
-                  missed = Eigen::VectorXd::Zero(7);
+  Tally tally(7);
   for (std::uint64_t corner : {std::uint64_t{0}, std::uint64_t{0x1555}, std::uint64_t{0x0aaa}, ~std::uint64_t{0}}) {
     const vehicle::Params plant = corner == 0 ? nominal : box.corner(corner);
     const vehicle::Integrator integrator(plant);
@@ -98,22 +122,11 @@ TEST(SwayModel, OnePeriodOfThePlantLiesWithinTheRemainderOfTheLinearPrediction) 
       const control::Command c = law.update(x, {});
       const vehicle::State x1 = integrator.advance(x, c.input, h);
       const Eigen::VectorXd got = coordinates(nominal, lane, x1, law.target_s(), V, V_center, beta_rate);
-      const Eigen::VectorXd off = (got - A * x0).cwiseAbs();
-      const Eigen::VectorXd w = m.remainder(x0.cwiseAbs());
-      ASSERT_TRUE(w.allFinite());
-      for (int i = 0; i < 7; ++i) {
-        EXPECT_LE(off(i), w(i) + 1e-12) << m.states[static_cast<std::size_t>(i)] << " corner " << corner << " draw "
-                                        << draw;
-        worst_ratio(i) = std::max(worst_ratio(i), off(i) / std::max(w(i), 1e-300));
-      }
-      if (corner == 0) {  // at a corner the coefficients' mismatch is a real disturbance
-        moved += (got - x0).cwiseAbs();
-        missed += off;
-      }
+      // (At a corner the coefficients' mismatch is a real disturbance: only the nominal plant's motion counts.)
+      tally.add(m, x0, got, A * x0, corner == 0, "corner " + std::to_string(corner) + " draw " + std::to_string(draw));
     }
   }
-  // (For the nominal plant only: at a corner the coefficients' mismatch is a real disturbance.)
-  expect_linear_part_carries_the_motion("path following", m.states, worst_ratio, missed, moved);
+  tally.expect_linear_part_carries_the_motion("path following", m.states);
 }
 
 
@@ -142,8 +155,7 @@ TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double pick[8] = {0.05, 0.005, 0.05, 0.005, 0.005, 0.005, 0.002, 0.1};
-  Eigen::VectorXd worst_ratio = Eigen::VectorXd::Zero(8), moved = Eigen::VectorXd::Zero(8),
-                  missed = Eigen::VectorXd::Zero(8);
+  Tally tally(8);
   for (int draw = 0; draw < 200; ++draw) {
     Eigen::VectorXd x0(8);
     for (int i = 0; i < 8; ++i) x0(i) = pick[i] * unit(rng);
@@ -176,17 +188,9 @@ TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction
     // The model at this plant and this point's line of sight.
     Eigen::MatrixXd A, E;
     m.step({1 / nominal.m_u(), 1 / nominal.m_r(), V, along / (s_star + x0(7)), L0 / (s_star + x0(7))}, A, E);
-    const Eigen::VectorXd off = (got - A * x0).cwiseAbs();
-    const Eigen::VectorXd w = m.remainder(x0.cwiseAbs());
-    ASSERT_TRUE(w.allFinite());
-    for (int i = 0; i < 8; ++i) {
-      EXPECT_LE(off(i), w(i) + 1e-12) << m.states[static_cast<std::size_t>(i)] << " draw " << draw;
-      worst_ratio(i) = std::max(worst_ratio(i), off(i) / std::max(w(i), 1e-300));
-    }
-    moved += (got - x0).cwiseAbs();
-    missed += off;
+    tally.add(m, x0, got, A * x0, true, "draw " + std::to_string(draw));
   }
-  expect_linear_part_carries_the_motion("avoidance", m.states, worst_ratio, missed, moved);
+  tally.expect_linear_part_carries_the_motion("avoidance", m.states);
 }
 
 
@@ -219,8 +223,7 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
 
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  Eigen::VectorXd worst_ratio = Eigen::VectorXd::Zero(n), moved = Eigen::VectorXd::Zero(n),
-                  missed = Eigen::VectorXd::Zero(n);
+  Tally tally(n);
   for (std::uint64_t corner : {std::uint64_t{0}, std::uint64_t{0x1555}, std::uint64_t{0x0aaa}, ~std::uint64_t{0}}) {
     const vehicle::Params plant = corner == 0 ? nominal : box.corner(corner);
     const vehicle::Integrator follower_plant(plant);
@@ -268,21 +271,10 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
       Eigen::VectorXd noise = Eigen::VectorXd::Zero(E.cols());
       noise(2 * mu) = -(cphi * du_l + V * sphi * psi_l);
       noise(2 * mu + 1) = -(-sphi * du_l + V * cphi * psi_l) / slot.distance;
-      const Eigen::VectorXd off = (got - A * x0 - E * noise).cwiseAbs();
-      const Eigen::VectorXd w = m.remainder(x0.cwiseAbs());
-      ASSERT_TRUE(w.allFinite());
-      for (Eigen::Index i = 0; i < n; ++i) {
-        EXPECT_LE(off(i), w(i) + 1e-12) << m.states[static_cast<std::size_t>(i)] << " corner " << corner << " draw "
-                                        << draw;
-        worst_ratio(i) = std::max(worst_ratio(i), off(i) / std::max(w(i), 1e-300));
-      }
-      if (corner == 0) {
-        moved += (got - x0).cwiseAbs();
-        missed += off;
-      }
+      tally.add(m, x0, got, A * x0 + E * noise, corner == 0, "corner " + std::to_string(corner) + " draw " + std::to_string(draw));
     }
   }
-  expect_linear_part_carries_the_motion("formation keeping", m.states, worst_ratio, missed, moved);
+  tally.expect_linear_part_carries_the_motion("formation keeping", m.states);
 }
 
 }  // namespace
