@@ -58,6 +58,7 @@ add_library(shoal_design
   design/uncertainty.cpp
   design/comparison.cpp
   design/formation_model.cpp
+  design/gathering_model.cpp
   design/laws.cpp
   design/path_following_model.cpp
   design/verify.cpp

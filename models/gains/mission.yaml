@@ -63,7 +63,6 @@ certificate:
     measurement: {s1: 0.005, y1: 0.005, psi: 0.0005, du: 0.001, dr: 0.0002, distance: 0.002, bearing: 0.0003}
     gathering: {along: 60, across: 40}
     avoidance_geometry: [0.3, 0.8]
-    side_slip: {rate: 0.001, acceleration: 0.001}
   laws:
     path_following:
       valid: true
@@ -100,17 +99,17 @@ certificate:
         v: 0.0031300805661
         beta_step: 0.000790198456496
       force_share: 0.0376647837766
-      torque_share: 0.533783354052
+      torque_share: 0.533783355844
       periods: 1600
       window: true
       transient:
-        s1: 0.0263084447806
-        du: 0.0048189764261
-        y1: 0.0437346496279
-        psi: 0.00612080163421
-        dr: 0.00713026279886
-        v: 0.006199232133
-        beta_step: 0.00188627748655
+        s1: 0.0263084486925
+        du: 0.00481897721323
+        y1: 0.0437346586329
+        psi: 0.00612080240528
+        dr: 0.0071302640252
+        v: 0.00619923398438
+        beta_step: 0.00188627765251
     formation:
       valid: false
       reason: the errors leave the region where the remainder bounds hold
@@ -212,26 +211,36 @@ certificate:
       torque_share: 0
     gathering:
       valid: false
-      reason: "the inner loops' feedback leaves its sector at period 8 (force 0.25, torque 1.09 times the saturation level, the sector allows 1); under a sector bound of 2: the inner loops' feedback leaves its sector at period 27 (force 0.75, torque 2.00 times the saturation level, the sector allows 2); under a sector bound of 4: the errors leave the region where the remainder bounds hold"
+      reason: "the initial offset (60 m along, 40 m across) reaches beyond where the gathering law is linear ('a' < 14.9: the speed command's clamp); only the approach from within that region is modelled"
       lift: 1
       subdivisions: 1
       cuts: []
-      states: [du, chi, r]
-      blocks: [1, 2]
+      states: [a, c, dV, dpsi, r, v]
+      blocks: [1, 1, 1, 1, 1, 1]
       T:
-        - [1, 0, 0]
-        - [0, 2.28837675603, 4.46064458803]
-        - [-0, -1.3872632281e-16, 2.43567163371]
+        - [1, 0, 0, 0, 0, 0]
+        - [0, 1, 0, 0, 0, 0]
+        - [0, 0, 1, 0, 0, 0]
+        - [0, 0, 0, 1, 0, 0]
+        - [0, 0, 0, 0, 1, 0]
+        - [0, 0, 0, 0, 0, 1]
       M:
-        - [0.88126424551, 0]
-        - [0, 0.951310875459]
-      c: [0.000276377098025, 0.00232663274648]
-      rho: 0.951310875459
-      absorbing: [0.00232766727738, 0.0477854860439]
+        - [0, 0, 0, 0, 0, 0]
+        - [0, 0, 0, 0, 0, 0]
+        - [0, 0, 0, 0, 0, 0]
+        - [0, 0, 0, 0, 0, 0]
+        - [0, 0, 0, 0, 0, 0]
+        - [0, 0, 0, 0, 0, 0]
+      c: [0, 0, 0, 0, 0, 0]
+      rho: 0
+      absorbing: [0, 0, 0, 0, 0, 0]
       bounds:
-        du: 0.00232766727738
-        chi: 0.0435723169271
-        r: 0.0196190181725
-      force_share: 0.227086744091
-      torque_share: 0.954682659231
-      periods: 8
+        a: 0
+        c: 0
+        dV: 0
+        dpsi: 0
+        r: 0
+        v: 0
+      force_share: 0
+      torque_share: 0
+      periods: 0

@@ -30,9 +30,6 @@ measurement:             # a hundredth of the simulation's bounds (docs/control.
   distance: 0.0002
   bearing: 3e-05
 gathering:               # initial offset from the slot, m
-  along: 60
-  across: 40
+  along: 2
+  across: 1
 avoidance_geometry: [0.3, 0.8]   # -d(s)/d(u_f - u_l): cos of the line of sight to the leader (0.51 at the slot)
-side_slip:               # ASSUMED by gathering only (the other laws have the sway in their models); `verify` measures them
-  rate: 0.001              # |beta'|, rad/s
-  acceleration: 0.002      # |beta''|, rad/s^2

@@ -213,14 +213,10 @@ void verify_command(const DesignOptions& o) {
       continue;
     }
     const ds::VerifyReport v = ds::verify(c.law, l.gains, l.box, c, vo);
-    // A certificate holds only under its assumptions: a run that breaks one
-    // fails verification even when no bound is exceeded.
-    const bool assumptions_hold = v.assumption_violations == 0;
-    all = all && v.passed() && assumptions_hold;
-    rep.line(fmt::format("{}: {} ({} exceedances, {} diverged runs, {:.1f} % of periods saturated){}",
+    all = all && v.passed();
+    rep.line(fmt::format("{}: {} ({} exceedances, {} diverged runs, {:.1f} % of periods saturated)",
                          ds::law_name(c.law), v.passed() ? "no bound exceeded" : "FAILED", v.exceedances, v.diverged,
-                         100 * v.saturated_share,
-                         assumptions_hold ? "" : "; the certificate's assumptions do NOT hold in these runs"));
+                         100 * v.saturated_share));
     if (c.window) {
       rep.line(fmt::format("  window certificate: steady state from {:.0f} s (the later of --settle and its entry "
                            "time, {} periods = {:.0f} s), runs of {:.0f} s; the rows 'from t=0' are its transient bound",
@@ -234,16 +230,7 @@ void verify_command(const DesignOptions& o) {
                            x.observed, x.certified, x.ratio(), x.exceeded() ? "  EXCEEDED" : ""));
       vars.push_back({{"name", x.name}, {"observed", x.observed}, {"certified", x.certified}, {"ratio", x.ratio()}});
     }
-    ordered_json assumed = ordered_json::array();
-    for (const auto& x : v.assumptions) {
-      rep.line(fmt::format("  assumed  {:<18} observed {:<10.4g} assumed {:<10.4g}{}", x.name, x.observed, x.certified,
-                           x.exceeded() ? "  (assumption violated)" : ""));
-      assumed.push_back({{"name", x.name}, {"observed", x.observed}, {"assumed", x.certified}});
-    }
-    j["assumptions"] = assumed;
-    j["bounds_hold"] = v.passed();
-    j["assumptions_hold"] = assumptions_hold;
-    j["passed"] = v.passed() && assumptions_hold;
+    j["passed"] = v.passed();
     j["exceedances"] = v.exceedances;
     j["variables"] = vars;
     laws.push_back(j);

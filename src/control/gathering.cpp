@@ -35,7 +35,20 @@ Command Gatherer::update(const vehicle::State& leader, const vehicle::State& f, 
     along_gap = along_ + 2 * slot_.distance;
     if (behind_leader < 2 * slot_.distance) cross = follower_side - (-slot_side);  // the mirrored approach line
   }
-  double course_cmd = leader_course + std::atan2(-cross, g_.lookahead);
+  const double L = g_.lookahead;
+  double course_cmd = leader_course + std::atan2(-cross, L);
+  // The command's own turn rate, fed forward to the rate feedback: the
+  // leader's yaw rate plus the line of sight's. Without it the course loop
+  // lags a turning line of sight by its rate times rate_feedback /
+  // course_feedback, and its two terms, large and opposed, take the
+  // saturation's room (the design model cannot see them cancel). Both
+  // approach lines move across as cross' = U sin(course - leader course) +
+  // r_l (distance behind the leader): the slot's line is fixed to the
+  // leader's course frame, the mirrored one too.
+  const double course_f = f.psi + side_slip(f.u, f.v);
+  const double cross_rate =
+      std::hypot(f.u, f.v) * std::sin(course_f - leader_course) + leader.r * behind_leader;
+  double rate_cmd = leader.r - L * cross_rate / (L * L + cross * cross);
   const double extra = std::clamp(-g_.speed_gain * along_gap, -0.5 * leader_speed, g_.max_extra_speed);
   double speed_cmd = std::min(leader_speed + extra, params_->max_speed);
   // Ahead of where it aims, a follower drops back by going slower than the
@@ -52,6 +65,7 @@ Command Gatherer::update(const vehicle::State& leader, const vehicle::State& f, 
     const double off = crossing ? across_ : cross;  // the target's line, across
     if (crossing || along_gap > g_.handover_ds) {
       course_cmd = std::atan2(-back * s - off * c, -back * c + off * s);
+      rate_cmd = 0;  // towards a point that hardly moves
       speed_cmd = kMinSpeed;
     }
   }
@@ -65,14 +79,15 @@ Command Gatherer::update(const vehicle::State& leader, const vehicle::State& f, 
     if (d >= keep_clear || d < 1e-6) continue;
     const double w = (keep_clear - d) / keep_clear;
     dir += 2.0 * w * away / d;
+    rate_cmd = 0;  // the command is no longer the line of sight
     if (away.dot(guidance::Vec2(std::cos(f.psi), std::sin(f.psi))) < 0) slow = std::min(slow, 1.0 - 0.7 * w);
   }
   course_cmd = std::atan2(dir.y(), dir.x());
   speed_cmd = std::max(floor, speed_cmd * slow);
 
-  const double course = f.psi + side_slip(f.u, f.v);
   const double fs_raw = g_.speed_feedback * (f.u - speed_cmd);
-  const double gs_raw = g_.course_feedback * wrap_angle(course - course_cmd) + g_.rate_feedback * f.r;
+  const double gs_raw =
+      g_.course_feedback * wrap_angle(course_f - course_cmd) + g_.rate_feedback * (f.r - rate_cmd);
   const Command cmd = saturated_command(*params_, f, fs_raw, gs_raw, sat_, h_);
 
   const RelativePose rp = relative_pose(leader, f);

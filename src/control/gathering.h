@@ -13,7 +13,8 @@
 // back and comes in from behind.
 // Heading and speed have gains of their own (gathering.speed_feedback,
 // course_feedback, rate_feedback) with path following's feedforward (d_u,
-// d_r) and saturation.
+// d_r) and saturation; the rate feedback acts on the yaw rate less the
+// commanded course's own rate (the leader's and the line of sight's).
 #include "control/formation.h"
 #include "control/gains.h"
 #include "control/path_following.h"

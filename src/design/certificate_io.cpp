@@ -138,9 +138,6 @@ void emit_box(YAML::Emitter& out, const UncertaintyBox& box) {
       << YAML::EndMap;
   out << YAML::Key << "avoidance_geometry" << YAML::Value << YAML::Flow << YAML::BeginSeq << box.avoidance_geometry.lo
       << box.avoidance_geometry.hi << YAML::EndSeq;
-  out << YAML::Key << "side_slip" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "rate"
-      << YAML::Value << box.side_slip_rate << YAML::Key << "acceleration" << YAML::Value
-      << box.side_slip_acceleration << YAML::EndMap;
   out << YAML::EndMap;
 }
 
@@ -351,7 +348,11 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
       case Law::path_following: r.recomputed = pf = redo(path_following_model(g, box), s); break;
       case Law::formation: r.recomputed = redo(formation_model(g, box, pf), s); break;
       case Law::avoidance: r.recomputed = redo(avoidance_model(g, box, pf), s); break;
-      case Law::gathering: r.recomputed = certify_gathering(g, box); break;
+      case Law::gathering:
+        // A stored window certificate is redone with its lift; anything else is certified afresh.
+        r.recomputed = s.window ? gathering_admission(redo(gathering_model(g, box, pf), s), g)
+                                : certify_gathering(g, box, pf);
+        break;
     }
     const LawCertificate& c = r.recomputed;
     if (!mismatch.empty()) {
@@ -360,7 +361,7 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
       r.why = "the stored states are not the model's (names and order must match)";
     } else if (s.lift > 1 && s.cuts != c.cuts) {
       r.why = "the stored cuts are not the model's";
-    } else if ((s.law == Law::formation || s.law == Law::avoidance) && !pf.valid) {
+    } else if (s.law != Law::path_following && !pf.valid) {
       r.why = "the leader's path-following certificate does not hold";
     } else if (!c.valid) {
       r.why = c.reason;

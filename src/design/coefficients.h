@@ -91,23 +91,36 @@ inline double yaw_rate_rest(const Coefficients& co, Interval u, double vi, doubl
          co.a_r.hi * magnitude(co.n_vv) * 2 * vi * moved_v;
 }
 
-// A bound on a leader's course rate (r + beta') over a period, from its
-// bound at the samples (its certificate's dr: the law's linearized course
-// rate, dr = (1 - q_r) r - q_v v at the nominal q), its sway bound v, its
-// beta'' estimate (beta_step / h, which its torque feedforward follows) and
-// its feedback torque: the rate moves by at most h / 2 times its own rate
-// of change on average over the period. u: the leader's top speed.
-inline double leader_course_drift(const Coefficients& co, double u, double dr, double v, double beta_step,
-                                  double feedback_torque, double h) {
+// A leader's course rate (r + beta'): its bound at the samples, from its
+// certificate's dr there (the law's linearized course rate, dr = (1 - q_r)
+// r - q_v v at the nominal q) and its sway bound v, and a bound on its rate
+// of change, from its beta'' estimate (beta_step / h, which its torque
+// feedforward follows) and its feedback torque. u: the leader's top speed.
+struct LeaderCourseRate {
+  double yaw_rate = 0;  // |r| at the samples
+  double sample = 0;    // |r + beta'| at the samples
+  double change = 0;    // |(r + beta')'|
+};
+inline LeaderCourseRate leader_course_rate(const Coefficients& co, double u, double dr, double v, double beta_step,
+                                           double feedback_torque, double h) {
+  LeaderCourseRate out;
   const double r = (dr + co.hat_q_v * v) / (1 - co.hat_q_r);
   const double r_dot = co.a_r.hi * (feedback_torque + co.hat_m_r * beta_step / h + co.dN_uv * u * v +
                                     co.dN_vv * v * v + co.dN_ur * u * r);
   const double v_dot = u * (co.q_r.hi * r + co.q_v.hi * v) + co.q_vv.hi * v * v;
   // (r + beta')' with beta' = -(q_r r + q_v v) to first order, and the
   // model's q against the true ones in dr itself.
-  const double course_dot = (1 + co.q_r.hi) * r_dot + co.q_v.hi * v_dot;
-  const double q_gap = deviation(co.q_r, co.hat_q_r) * r + deviation(co.q_v, co.hat_q_v) * v;
-  return dr + q_gap + course_dot * h / 2;
+  out.yaw_rate = r;
+  out.change = (1 + co.q_r.hi) * r_dot + co.q_v.hi * v_dot;
+  out.sample = dr + deviation(co.q_r, co.hat_q_r) * r + deviation(co.q_v, co.hat_q_v) * v;
+  return out;
+}
+// A bound on the leader's course rate over a period: it moves by at most
+// h / 2 times its own rate of change on average over the period.
+inline double leader_course_drift(const Coefficients& co, double u, double dr, double v, double beta_step,
+                                  double feedback_torque, double h) {
+  const LeaderCourseRate c = leader_course_rate(co, u, dr, v, beta_step, feedback_torque, h);
+  return c.sample + c.change * h / 2;
 }
 
 // The intra-period rate bounds w as a verified fixed point of `rates`

@@ -62,6 +62,10 @@ struct SampledModel {
   // The parameters that scale the saturated feedback force and torque and
   // nothing else (-1: none; with_sector needs them).
   int force_gain = -1, torque_gain = -1;
+  // The window certificate's start set where the law states one (gathering:
+  // its initial offset from the slot); empty: the largest of a few
+  // fractions of the window bound that closes.
+  Eigen::VectorXd start;
   // The sector bound the model was built with (with_sector; 1: none).
   double force_sector = 1, torque_sector = 1;
 };

@@ -13,11 +13,14 @@ SampledModel path_following_model(const control::Gains& g, const UncertaintyBox&
 SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& leader);
 SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& leader);
 
-// Gathering is certified for practical stability: the speed and course loops
-// (certified like the others) track their commands, and a comparison system
-// for the along- and across-track offsets from the slot counts the periods
-// until the keeping law's admissible set is reached.
-LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& box);
+// Gathering near its slot, where its law is linear (gathering_model.cpp);
+// certified for practical stability by a window certificate from the
+// stated initial offset (the uncertainty file's gathering.along / across).
+SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& leader);
+// The certificate invalid unless its window set lies inside the keeping
+// law's admissible set (the gathering law's handover thresholds).
+LawCertificate gathering_admission(LawCertificate cert, const control::Gains& g);
+LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& leader);
 
 // All four, leader first.
 std::vector<LawCertificate> certify_all(const control::Gains& g, const UncertaintyBox& box);

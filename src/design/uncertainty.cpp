@@ -62,8 +62,6 @@ UncertaintyBox UncertaintyBox::scaled(double factor) const {
   b.leader_curvature *= factor;
   const double gm = avoidance_geometry.mid(), gh = 0.5 * (avoidance_geometry.hi - avoidance_geometry.lo) * factor;
   b.avoidance_geometry = {gm - gh, gm + gh};
-  b.side_slip_rate *= factor;
-  b.side_slip_acceleration *= factor;
   return b;
 }
 
@@ -129,12 +127,6 @@ UncertaintyBox parse_uncertainty(const std::string& text, const std::string& sou
     if (!(g[0] > 0 && g[0] <= g[1] && g[1] <= 1))
       r.fail(r.node()["avoidance_geometry"], "'avoidance_geometry' must be [lo, hi] with 0 < lo <= hi <= 1");
     b.avoidance_geometry = {g[0], g[1]};
-  }
-  {
-    KeyReader s = r.child("side_slip");
-    b.side_slip_rate = s.number("rate", 0, 10);
-    b.side_slip_acceleration = s.number("acceleration", 0, 10);
-    s.done();
   }
   r.done();
   build_intervals(b);

@@ -15,9 +15,6 @@
 //   gathering:               # initial error set the gathering certificate starts from
 //     along: 60  across: 40  # m, follower's offset from its slot along / across the leader's course
 //   avoidance_geometry: [0.3, 0.8]  # d(s)/d(speed difference) on paths parallel to the leader's
-//   side_slip:               # ASSUMED by gathering only (verify measures them)
-//     rate: 0.02             #   |beta'|, rad/s
-//     acceleration: 0.02     #   |beta''|, rad/s^2
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -48,7 +45,6 @@ struct UncertaintyBox {
   MeasurementBounds measurement;
   double gathering_along = 60, gathering_across = 40;
   Interval avoidance_geometry{0.3, 0.8};
-  double side_slip_rate = 0.02, side_slip_acceleration = 0.02;
 
   // The box with every half-width multiplied by `factor` (and the measurement
   // bounds too): shrinking it must never make a certified bound larger.

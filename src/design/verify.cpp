@@ -187,9 +187,6 @@ struct RunResult {
   std::uint64_t periods = 0, saturated = 0;
   long reach = -1;    // gathering: periods to the admissible set, -1 not reached
   long horizon = 0;   // gathering: the periods it was given
-  // The side-slip quantities the certificates of formation keeping and
-  // gathering assume bounded, over the whole run: |beta'|, |beta''|.
-  std::array<double, 2> slip{};
   // A state that is no longer finite: the run diverged, every error is
   // infinite and the run stops there.
   bool blew_up = false;
@@ -199,7 +196,6 @@ struct RunResult {
       return false;
     max.fill(HUGE_VAL);
     from_start.fill(HUGE_VAL);
-    slip.fill(HUGE_VAL);
     blew_up = true;
     return true;
   }
@@ -207,35 +203,16 @@ struct RunResult {
   static void keep(double& m, double e) { m = std::isfinite(e) ? std::max(m, std::abs(e)) : HUGE_VAL; }
   void see(int v, double e) { keep(max[v], e); }
   void see_from_start(int v, double e) { keep(from_start[v], e); }
-  // One period [t_k, t_k+1) under a held input: the plant's beta' at both
-  // ends and their difference over h (the period's beta'').
-  void see_slip(double rate_start, double rate_end, double h) {
-    keep(slip[0], rate_start);
-    keep(slip[0], rate_end);
-    const double acceleration = (rate_end - rate_start) / h;
-    keep(slip[1], acceleration);
-  }
 };
 
-// The plant's side-slip rate beta' = (u v' - v u') / (u^2 + v^2) at x under
-// `in`: the true one (the laws take beta as 0 for u <= 0.05 m/s, so does this).
-double plant_beta_rate(const vehicle::Params& plant, const vehicle::State& x, const vehicle::Input& in) {
-  if (x.u <= 0.05) return 0.0;
-  const vehicle::State d = vehicle::rates(plant, x, in);
-  return (x.u * d.v - x.v * d.u) / (x.u * x.u + x.v * x.v);
-}
-
-// One period of a leader and a follower under held inputs, the follower's
-// side-slip recorded; false when either state diverged (the run stops).
-bool advance_pair(RunResult& r, const vehicle::Params& follower, const vehicle::Integrator& plant,
-                  const vehicle::Integrator& leader_plant, vehicle::State& xf, vehicle::State& xl,
-                  const vehicle::Input& f_in, const vehicle::Input& l_in, double h) {
-  const double b0 = plant_beta_rate(follower, xf, f_in);
+// One period of a leader and a follower under held inputs; false when
+// either state diverged (the run stops).
+bool advance_pair(RunResult& r, const vehicle::Integrator& plant, const vehicle::Integrator& leader_plant,
+                  vehicle::State& xf, vehicle::State& xl, const vehicle::Input& f_in, const vehicle::Input& l_in,
+                  double h) {
   xl = leader_plant.advance(xl, l_in, h);
   xf = plant.advance(xf, f_in, h);
-  if (r.diverged(xf) || r.diverged(xl)) return false;
-  r.see_slip(b0, plant_beta_rate(follower, xf, f_in), h);
-  return true;
+  return !r.diverged(xf) && !r.diverged(xl);
 }
 
 // Path lengths are rounded up to whole kilometres: a path generously long
@@ -404,7 +381,6 @@ RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, cons
     const control::Command fc = keeper.update(xf);
     ++r.periods;
     r.saturated += fc.saturated;
-    const double b0 = plant_beta_rate(d.plant, xf, fc.input);
     for (int nu = 0; nu < mu; ++nu) {
       xl = leader_plant.advance(xl, lc.input, dt);
       xf = plant.advance(xf, fc.input, dt);
@@ -417,7 +393,6 @@ RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, cons
       keeper.observe(rp.s + ns, rp.theta + nt);
     }
     if (r.diverged(xf) || r.diverged(xl)) break;
-    r.see_slip(b0, plant_beta_rate(d.plant, xf, fc.input), h);
   }
   return r;
 }
@@ -516,7 +491,7 @@ RunResult run_avoidance(const control::Gains& g, const UncertaintyBox& box, cons
     }
     ++r.periods;
     r.saturated += c.saturated;
-    if (!advance_pair(r, d.plant, plant, leader_plant, xf, xl, c.input, lc.input, h)) break;
+    if (!advance_pair(r, plant, leader_plant, xf, xl, c.input, lc.input, h)) break;
   }
   return r;
 }
@@ -593,21 +568,27 @@ RunResult run_gathering(const control::Gains& g, const UncertaintyBox& box, cons
   // Gatherer reads true states: the errors enter as a navigation error of
   // the follower (position along / across the leader's course by s1 / y1,
   // course psi, surge du, yaw rate dr). Hiding uses the true offsets from
-  // the slot, the course error, the speed difference and the yaw rate. The
-  // count stops at the first sample whose true state passes ready()'s test.
+  // the slot, the course error, the speed difference and the yaw rate.
+  // The count stops at the first sample whose true state passes ready()'s
+  // test; the run goes on to its end, the certificate's states (a, c, dV,
+  // dpsi, r, v of gathering_model) recorded at every sample.
   RunResult r;
   r.horizon = static_cast<long>(periods);
   for (std::uint64_t k = 0; k < periods; ++k) {
-    if (admissible(xl, xf, slot, g.gathering)) {
-      r.reach = static_cast<long>(k);
-      break;
-    }
+    if (r.reach < 0 && admissible(xl, xf, slot, g.gathering)) r.reach = static_cast<long>(k);
     const control::Command lc = leader_law.update(xl, leader_errors(leader_noise, mb));
     const double course_l = xl.psi + std::atan2(xl.v, xl.u);
     const double cl = std::cos(course_l), sl = std::sin(course_l);
     const Vec2 sp = control::slot_point(xl, slot);
     const double along = (xf.x - sp.x()) * cl + (xf.y - sp.y()) * sl;
     const double across = -(xf.x - sp.x()) * sl + (xf.y - sp.y()) * cl;
+    const double course_f = xf.psi + std::atan2(xf.v, xf.u);
+    const double seen[6] = {along, across, xf.u - std::hypot(xl.u, xl.v), control::wrap_angle(course_f - course_l),
+                            xf.r, xf.v};
+    for (int i = 0; i < 6; ++i) {
+      r.see_from_start(i, seen[i]);
+      if (double(k) * h >= o.settle) r.see(i, seen[i]);
+    }
     const double alt = (k & 1) ? -1.0 : 1.0;
     const double na = adversarial(d, kS1, mb.s1, along, alt), nc = adversarial(d, kY1, mb.y1, across, alt);
     vehicle::State xm = xf;
@@ -619,7 +600,7 @@ RunResult run_gathering(const control::Gains& g, const UncertaintyBox& box, cons
     const control::Command c = gatherer.update(xl, xm, std::hypot(xl.u, xl.v));
     ++r.periods;
     r.saturated += c.saturated;
-    if (!advance_pair(r, d.plant, plant, leader_plant, xf, xl, c.input, lc.input, h)) break;
+    if (!advance_pair(r, plant, leader_plant, xf, xl, c.input, lc.input, h)) break;
   }
   return r;
 }
@@ -629,7 +610,7 @@ std::vector<std::string> reported_states(Law law) {
     case Law::path_following: return {"s1", "du", "y1", "psi", "dr", "v"};
     case Law::formation: return {"ds", "dV", "dtheta", "dpsi", "r", "v"};
     case Law::avoidance: return {"s1", "du", "ds", "y1", "psi", "dr", "v"};
-    case Law::gathering: return {};
+    case Law::gathering: return {"a", "c", "dV", "dpsi", "r", "v"};
   }
   return {};
 }
@@ -643,7 +624,7 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
                                 law_name(law));
   if (opt.runs < 0) throw std::invalid_argument("verify: runs must be >= 0");
   if (!(opt.duration > 0) || !(gains.h > 0)) throw std::invalid_argument("verify: duration and h must be > 0");
-  if (law != Law::gathering && !(opt.settle < opt.duration))
+  if (!(opt.settle < opt.duration))
     throw std::invalid_argument("verify: settle must be shorter than the duration (no steady state)");
   if (law == Law::formation) {
     const auto& f = gains.formation;
@@ -677,12 +658,6 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
     for (const std::string& n : names)
       rep.variables.push_back({n + " (from t=0)", 0.0, cert.transient(index_of(cert, n))});
   if (law == Law::gathering) rep.variables.push_back({"periods", 0.0, double(cert.periods)});
-  // Path following, avoidance and formation keeping have the sway in their
-  // states: they assume nothing about the side-slip.
-  if (law == Law::gathering) {
-    rep.assumptions.push_back({"beta_rate", 0.0, box.side_slip_rate});
-    rep.assumptions.push_back({"beta_acceleration", 0.0, box.side_slip_acceleration});
-  }
   // The largest value over the runs, the run it came from, the runs above the bound.
   auto gather = [](VariableReport& v, double value, int run) {
     if (v.worst_run < 0 || value > v.observed) {
@@ -708,8 +683,6 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
     periods += r.periods;
     saturated += r.saturated;
     rep.diverged += r.blew_up;
-    for (std::size_t j = 0; j < rep.assumptions.size(); ++j)
-      rep.assumption_violations += gather(rep.assumptions[j], r.slip[j], i);
     if (law == Law::gathering) {
       // Not arriving within the horizon (at least cert.periods + 1), or
       // diverging, counts as needing one period more than the horizon:
@@ -717,10 +690,9 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
       const long needed = r.reach >= 0 ? r.reach : r.horizon + 1;
       rep.unreached += r.reach < 0;
       rep.max_periods = std::max(rep.max_periods, static_cast<int>(needed));
-      rep.exceedances += gather(rep.variables[0], double(needed), i);
-      continue;
+      rep.exceedances += gather(rep.variables.back(), double(needed), i);
     }
-    for (std::size_t j = 0; j < rep.variables.size(); ++j) {
+    for (std::size_t j = 0; j < (cert.window ? 2 : 1) * steady_count; ++j) {
       const double value = j < steady_count ? r.max[j] : r.from_start[j - steady_count];
       rep.exceedances += gather(rep.variables[j], value, i);
     }

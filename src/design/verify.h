@@ -73,14 +73,6 @@ struct VerifyReport {
   // (each counted as an exceedance).
   int max_periods = 0;
   int unreached = 0;
-  // The side-slip bounds the certificates assume and do not prove
-  // (box.side_slip_*), measured on the plant over whole runs, transients
-  // included, for gathering (path following, avoidance and formation
-  // keeping have the sway in their states): beta_rate |beta'|,
-  // beta_acceleration |beta''| (the change of beta' over each period). Not
-  // counted in `exceedances`.
-  std::vector<VariableReport> assumptions;
-  int assumption_violations = 0;  // (run, assumption) pairs above the assumed bound
   bool passed() const { return exceedances == 0; }
 };
 

@@ -105,12 +105,18 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
   if (!ok || ((cert.M * x + cert.c).array() > x.array()).any())
     return fail("the window set is not invariant (M x + c(x) <= x fails)");
 
-  // Entry from a start set s = alpha x, the largest of these that closes.
+  // Entry from the model's start set, else from s = alpha x, the largest
+  // of these that closes.
+  std::vector<Eigen::VectorXd> starts;
+  if (model.start.size() == n) {
+    starts.push_back(model.start);
+  } else {
+    for (double alpha : {1.0, 0.5, 0.25, 0.125, 0.0}) starts.push_back(alpha * x);
+  }
   Eigen::VectorXd start, transient;
   int periods = 0;
   double force = 0, torque = 0;
-  for (double alpha : {1.0, 0.5, 0.25, 0.125, 0.0}) {
-    const Eigen::VectorXd s = alpha * x;
+  for (const Eigen::VectorXd& s : starts) {
     // The first N + 1 samples: the least X >= max_i (U_i s + partial_i(X)).
     auto block0 = [&](const Eigen::VectorXd& X, bool* good) {
       const Eigen::VectorXd d = disturbance(X, good);
@@ -130,8 +136,37 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
       X = next;
     }
     if (!good || !closed) continue;
-    X = X * (1 + 1e-6) + Eigen::VectorXd::Constant(n, 1e-15);
-    if (!good || (block0(X, &good).array() > X.array()).any() || !good) continue;
+    // A point just above the fixed point that the map takes into itself.
+    // A uniform margin need not do: the start set pins some entries, and
+    // others grow with them faster than with themselves. So the margin is
+    // d = (I - J)^-1 eps (X + tiny), J the map's Jacobian at X by finite
+    // differences (J >= 0 and rho(J) < 1 where the iteration converged, so
+    // d >= 0 and J d < d to first order); the point is then checked.
+    bool invariant = false;
+    {
+      bool fine = true;
+      const Eigen::VectorXd at = block0(X, &fine);
+      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+      for (Eigen::Index i = 0; i < n && fine; ++i) {
+        const double step = 1e-7 * std::max(X(i), 1e-9);
+        Eigen::VectorXd Xi = X;
+        Xi(i) += step;
+        J.col(i) = ((block0(Xi, &fine) - at) / step).cwiseMax(0.0);
+      }
+      const auto solve = (Eigen::MatrixXd::Identity(n, n) - J).partialPivLu();
+      for (double margin : {1e-6, 1e-4, 1e-3, 1e-2}) {
+        if (!fine) break;
+        const Eigen::VectorXd d = solve.solve(margin * (X + Eigen::VectorXd::Constant(n, 1e-12))).cwiseMax(0.0);
+        const Eigen::VectorXd above = X + d + Eigen::VectorXd::Constant(n, 1e-15);
+        bool ok_above = true;
+        if (d.allFinite() && (block0(above, &ok_above).array() <= above.array()).all() && ok_above) {
+          X = above;
+          invariant = true;
+          break;
+        }
+      }
+    }
+    if (!good || !invariant) continue;
     // The blocks after it, until two consecutive ones are within x.
     Eigen::VectorXd Y_prev = X, Y = X;
     int m = 0;

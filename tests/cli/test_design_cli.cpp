@@ -1,6 +1,7 @@
 // `shoal design check|verify` as users meet them: a certificate that holds
 // passes, a destabilizing gain set is refused with rho(M) >= 1 reported and
 // exit 1, bad input is one message and exit 2.
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <string>
@@ -67,11 +68,8 @@ TEST(DesignCli, VerifyPathFollowingFindsNoErrorAboveItsBound) {
   const auto r = run_shoal("design verify " + kShipped + " --law path_following --runs 200 --json");
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["laws"].size(), 1u);
-  EXPECT_TRUE(j["laws"][0]["bounds_hold"].get<bool>()) << r.out;
+  EXPECT_TRUE(j["laws"][0]["passed"].get<bool>()) << r.out;
   EXPECT_EQ(j["laws"][0]["exceedances"].get<int>(), 0) << r.out;
-  // The sway is a state of the certificate: it assumes nothing about the
-  // side-slip, so the runs pass outright.
-  EXPECT_TRUE(j["laws"][0]["assumptions_hold"].get<bool>()) << r.out;
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   for (const auto& v : j["laws"][0]["variables"]) EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>());
 }
@@ -96,16 +94,15 @@ TEST(DesignCli, VerifyPathFollowingHoldsFromTheEdgeOfTheSet) {
 }
 
 // The small box's gains (models/gains/small_box.yaml, written by `synth` on
-// models/uncertainty/paper_auv_small.yaml): path following, formation
-// keeping and avoidance in formation are certified there, gathering is not.
+// models/uncertainty/paper_auv_small.yaml): all four laws are certified there.
 const std::string kSmallBox = kRoot + "/models/gains/small_box.yaml";
 
 TEST(DesignCli, SmallBoxCertificatesRecheck) {
   const auto r = run_shoal("design check " + kSmallBox + " --json");
-  EXPECT_EQ(r.code, 1) << r.err;  // gathering does not certify
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["laws"].size(), 4u) << r.out;
-  for (int i : {0, 1, 2}) {
+  for (int i : {0, 1, 2, 3}) {
     EXPECT_TRUE(j["laws"][i]["valid"].get<bool>()) << j["laws"][i]["law"];
     EXPECT_TRUE(j["laws"][i]["ok"].get<bool>()) << j["laws"][i]["law"];
   }
@@ -114,7 +111,10 @@ TEST(DesignCli, SmallBoxCertificatesRecheck) {
   EXPECT_EQ(j["laws"][2]["law"], "avoidance");
   EXPECT_GT(j["laws"][2]["bounds"]["ds"].get<double>(), 0.0);
   EXPECT_EQ(j["laws"][3]["law"], "gathering");
-  EXPECT_FALSE(j["laws"][3]["valid"].get<bool>());
+  // Its window set inside the handover set (1.5 m from the slot), reached
+  // from the stated initial offset (2 m along, 1 m across) within its periods.
+  EXPECT_LT(std::hypot(j["laws"][3]["bounds"]["a"].get<double>(), j["laws"][3]["bounds"]["c"].get<double>()), 1.5);
+  EXPECT_GT(j["laws"][3]["periods"].get<int>(), 0);
 }
 
 // A sector bound makes the input gain vary from period to period, so a
@@ -141,16 +141,13 @@ TEST(DesignCli, SectorBoundCertificateCutIntoGainPiecesIsRefused) {
 }
 
 // Formation keeping has the sway in its model too (design/formation_model.cpp):
-// no side-slip assumption, and no error above its bound in steady state
-// (from the entry time) or from t = 0.
+// no error above its bound in steady state (from the entry time) or from t = 0.
 TEST(DesignCli, VerifyFormationFindsNoErrorAboveItsBound) {
   const auto r = run_shoal("design verify " + kSmallBox + " --law formation --runs 200 --json");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto& law = j["laws"][0];
-  EXPECT_TRUE(law["bounds_hold"].get<bool>()) << r.out;
-  EXPECT_TRUE(law["assumptions_hold"].get<bool>()) << r.out;
-  EXPECT_EQ(law["assumptions"].size(), 0u) << r.out;
+  EXPECT_TRUE(law["passed"].get<bool>()) << r.out;
   ASSERT_EQ(law["variables"].size(), 12u);  // ds dV dtheta dpsi r v, in steady state and from t = 0
   for (const auto& v : law["variables"]) {
     EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>()) << v["name"];
@@ -158,21 +155,38 @@ TEST(DesignCli, VerifyFormationFindsNoErrorAboveItsBound) {
   }
 }
 
-// Avoidance in formation, like path following, has the sway in its model
-// and assumes nothing about the side-slip: its runs pass outright, in
-// steady state and from t = 0.
+// Avoidance in formation, like path following, has the sway in its model:
+// no error above its bound, in steady state and from t = 0.
 TEST(DesignCli, VerifyAvoidanceFindsNoErrorAboveItsBound) {
   const auto r = run_shoal("design verify " + kSmallBox + " --law avoidance --runs 200 --json");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto& law = j["laws"][0];
-  EXPECT_TRUE(law["bounds_hold"].get<bool>()) << r.out;
-  EXPECT_TRUE(law["assumptions_hold"].get<bool>()) << r.out;
+  EXPECT_TRUE(law["passed"].get<bool>()) << r.out;
   ASSERT_EQ(law["variables"].size(), 14u);  // s1 du ds y1 psi dr v, in steady state and from t = 0
   for (const auto& v : law["variables"]) {
     EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>()) << v["name"];
     EXPECT_GT(v["observed"].get<double>(), 0.0) << v["name"];
   }
+}
+
+// Gathering from the edge of its initial set (2 m along, 1 m across the
+// slot): its states within their transient bounds at every sample and
+// within the window bounds after the entry time, and every run inside the
+// admissible set within the certified number of periods.
+TEST(DesignCli, VerifyGatheringFindsNoErrorAboveItsBound) {
+  const auto r = run_shoal("design verify " + kSmallBox + " --law gathering --runs 200 --json");
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& law = j["laws"][0];
+  EXPECT_TRUE(law["passed"].get<bool>()) << r.out;
+  ASSERT_EQ(law["variables"].size(), 13u);  // a c dV dpsi r v, in steady state and from t = 0; periods
+  for (const auto& v : law["variables"]) {
+    EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>()) << v["name"];
+    EXPECT_GT(v["observed"].get<double>(), 0.0) << v["name"];
+  }
+  // The runs start on the edge of the initial set: the offsets from t = 0 are its size.
+  EXPECT_NEAR(law["variables"][6]["observed"].get<double>(), 2.0, 1e-6);
 }
 
 }  // namespace

@@ -714,6 +714,7 @@ TEST(Gathering, UsesItsOwnLoopGains) {
   EXPECT_EQ(command(other_pf).G, base.G);
   control::Gains other_own = f.gains;
   other_own.gathering.course_feedback *= 0.01;  // (the base command is saturated)
+  other_own.gathering.rate_feedback *= 0.01;
   other_own.gathering.speed_feedback *= 0.01;
   EXPECT_NE(command(other_own).G, base.G);
   EXPECT_NE(command(other_own).F, base.F);

@@ -52,14 +52,14 @@ LawCertificate hand_made(Law law, const std::vector<std::string>& states, const 
 const std::vector<std::string> kPathStates = {"s1", "du", "y1", "psi", "dr", "v", "beta_step"};
 const std::vector<std::string> kFormationStates = {"ds", "dV", "dtheta", "dpsi", "r", "v", "F", "G", "z_s", "z_theta"};
 const std::vector<std::string> kAvoidanceStates = {"s1", "du", "y1", "psi", "dr", "v", "beta_step", "ds"};
-const std::vector<std::string> kGatheringStates = {"du", "chi", "r"};
+const std::vector<std::string> kGatheringStates = {"a", "c", "dV", "dpsi", "r", "v"};
 
 // Initial errors on the edge of the hand-made absorbing sets (the formation's
 // F, G, z_s, z_theta are controller internals: verify starts them at zero).
 const std::vector<double> kPathStart = {2, 0.2, 2, 0.1, 0.01, 0.05, 0.002};
 const std::vector<double> kFormationStart = {1, 0.1, 0.05, 0.05, 0.01, 0.005, 10, 10, 0.1, 0.1};
 const std::vector<double> kAvoidanceStart = {1, 0.1, 1, 0.05, 0.01, 0.05, 0.002, 1};
-const std::vector<double> kGatheringStart = {0.05, 0.05, 0.01};
+const std::vector<double> kGatheringStart = {60, 40, 0, 0, 0, 0};  // (its runs start on the box's edge)
 
 // The four laws with the bounds `scale` times the generous ones below (large
 // for the hand-tuned gains on the box scaled by 0.25: 2 to 10 times what the
@@ -74,7 +74,7 @@ std::vector<LawCertificate> certificates(double scale, int periods) {
       hand_made(Law::formation, kFormationStates, kFormationStart,
                 times({1.5, 1, 0.15, 1, 1, 1, 1e3, 1e3, 1, 1})),
       hand_made(Law::avoidance, kAvoidanceStates, kAvoidanceStart, times({1, 0.1, 0.5, 0.02, 0.01, 0.1, 0.05, 1})),
-      hand_made(Law::gathering, kGatheringStates, kGatheringStart, times({1, 1, 1}), periods),
+      hand_made(Law::gathering, kGatheringStates, kGatheringStart, times({5, 5, 1, 1, 1, 1}), periods),
   };
 }
 
@@ -86,9 +86,6 @@ void print(const VerifyReport& r) {
   for (const VariableReport& v : r.variables)
     std::printf("  %-7s observed %-12.4g certified %-10.4g (%d runs above, worst run %d)\n", v.name.c_str(),
                 v.observed, v.certified, v.runs_exceeding, v.worst_run);
-  for (const VariableReport& v : r.assumptions)
-    std::printf("  assumed %-19s observed %-10.4g assumed %-8.4g (%d runs above)\n", v.name.c_str(), v.observed,
-                v.certified, v.runs_exceeding);
 }
 
 void expect_identical(const std::vector<VariableReport>& a, const std::vector<VariableReport>& b);
@@ -114,9 +111,7 @@ void expect_identical(const VerifyReport& a, const VerifyReport& b) {
   EXPECT_EQ(a.diverged, b.diverged);
   EXPECT_EQ(a.max_periods, b.max_periods);
   EXPECT_EQ(a.unreached, b.unreached);
-  EXPECT_EQ(a.assumption_violations, b.assumption_violations);
   expect_identical(a.variables, b.variables);
-  expect_identical(a.assumptions, b.assumptions);
 }
 
 VerifyOptions short_runs(int runs, std::uint64_t seed = 1) {
@@ -193,27 +188,14 @@ TEST(Verify, GenerousBoundsPass) {
     EXPECT_TRUE(r.passed());
     EXPECT_EQ(r.runs, o.runs);
     for (const VariableReport& v : r.variables) EXPECT_GT(v.observed, 0) << v.name;
-    // The side-slip assumptions are measured (not part of the exceedances):
-    // beta' and beta'' for gathering, which assumes them; the other laws
-    // have the sway in their states and assume nothing.
-    const bool sway_state = cert.law != Law::gathering;
-    const std::size_t expected = sway_state ? 0u : 2u;
-    ASSERT_EQ(r.assumptions.size(), expected);
-    if (expected > 0) {
-      EXPECT_EQ(r.assumptions[0].name, "beta_rate");
-      EXPECT_EQ(r.assumptions[0].certified, box.side_slip_rate);
-      EXPECT_EQ(r.assumptions[1].name, "beta_acceleration");
-    }
-    for (const VariableReport& v : r.assumptions) {
-      EXPECT_GT(v.observed, 0) << v.name;
-      EXPECT_TRUE(std::isfinite(v.observed)) << v.name;
-    }
     if (cert.law == Law::gathering) {
+      // Its states in steady state, then the periods to the admissible set.
       EXPECT_EQ(r.unreached, 0);
       EXPECT_GT(r.max_periods, 0);
-      ASSERT_EQ(r.variables.size(), 1u);
-      EXPECT_EQ(r.variables[0].name, "periods");
-      EXPECT_EQ(r.variables[0].observed, r.max_periods);
+      ASSERT_EQ(r.variables.size(), kGatheringStates.size() + 1);
+      EXPECT_EQ(r.variables[0].name, "a");
+      EXPECT_EQ(r.variables.back().name, "periods");
+      EXPECT_EQ(r.variables.back().observed, r.max_periods);
     }
   }
 }

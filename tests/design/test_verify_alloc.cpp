@@ -44,9 +44,9 @@ TEST(VerifyAllocation, AllocationsDoNotGrowWithTheDuration) {
       identity_certificate(Law::formation, {"ds", "dV", "dtheta", "dpsi", "r", "v", "F", "G", "z_s", "z_theta"}, 0.01,
                            0),
       identity_certificate(Law::avoidance, {"s1", "du", "y1", "psi", "dr", "v", "beta_step", "ds"}, 0.1, 0),
-      // Gathering stops on arrival: a start far outside reach keeps it going
-      // for the whole horizon, max(duration / h, periods + 1).
-      identity_certificate(Law::gathering, {"du", "chi", "r"}, 0.01, 0),
+      // Gathering runs for its whole horizon, max(duration / h, periods + 1),
+      // arrived or not; a start far outside reach keeps its law approaching.
+      identity_certificate(Law::gathering, {"a", "c", "dV", "dpsi", "r", "v"}, 0.01, 0),
   };
   for (const LawCertificate& cert : certs) {
     SCOPED_TRACE(law_name(cert.law));

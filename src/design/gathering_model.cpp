@@ -1,0 +1,274 @@
+// Gathering's one-period model near its slot, with the sway velocity as a
+// state (as formation_model.cpp), and its practical-stability certificate:
+// a window certificate whose start set is the stated initial offset from
+// the slot, and whose window set lies inside the keeping law's admissible
+// set (docs/design.md).
+//
+// Where the law is linear: the speed command u_l - gamma a inside its clamp
+// (|gamma a| below max_extra_speed and half the leader's speed), the follower
+// on its slot's side of the leader's track (no drop-back, no crossing), no
+// other vehicle within keep_clear. The line of sight atan(-c / L) and its
+// rate, fed forward, are linear to first order; the rest is the law's
+// feedback slack. Coordinates, in the frame of the leader's course chi_l
+// (Gatherer's along and across):
+//     a'    = dV + (U cos dpsi - U_l - dV) + chi_l' (c + Y)
+//     c'    = V dpsi + (U sin dpsi - V dpsi) - chi_l' (a + X)
+//     dV'   = a_u F - kappa_u (dV - dV_k) - U_l'
+//     dpsi' = (1 - q_r) r - q_v v - chi_l'
+//     v'    = -V (q_r r + q_v v)
+//     r'    = a_r G - rho_r (r - r_k) - rho_v (v - v_k)
+// a, c: the offsets from the slot point along and across the leader's
+// course; dV = u - U_l (U_l = |v_l|, the slot's speed); dpsi: the follower's
+// course (psi + atan(v / u)) less the leader's; (X, Y): the slot's offset
+// from the leader in that frame. Held over the period: the feedback force
+// and torque, the sample values the damping acts against, and the leader's
+// course rate chi_l' (a disturbance with its own bound, which the law's
+// feedforward of the leader's yaw rate largely cancels: both are in the
+// linear part).
+//     F = k2 (dV + gamma a),
+//     G = k4 (dpsi + c / L) + k5 (r - r_l + (V / L) dpsi)
+// plus the navigation errors (s1 along, y1 across, du, psi, dr).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "control/formation.h"
+#include "control/gathering.h"
+#include "control/path_following.h"
+#include "design/coefficients.h"
+#include "design/laws.h"
+
+namespace shoal::design {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// z: the moving states (also x, the state at the sample), then the held values.
+enum Z : int { zA, zC, zDV, zPs, zRt, zV, zF, zG, zDVK, zRtK, zVK, zLc, kZ };
+constexpr int kX = zV + 1;
+// The noise: the follower's navigation errors, the leader's course rate
+// (averaged over the period) and what the law's reading of it misses.
+enum N : int { nS1, nY1, nDu, nPsi, nDr, nLc, nLb, kN };
+
+struct Center {
+  double V = 0, a_u = 0, a_r = 0, q_r = 0, q_v = 0, kappa_u = 0, rho_r = 0, rho_v = 0;
+  Eigen::MatrixXd A, E, A_force, E_force, A_torque, E_torque;
+  Eigen::MatrixXd exp_abs, whole;  // e^(|Z| h) and the integral of e^(|Z_zz| s) over the period
+};
+
+}  // namespace
+
+SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& leader) {
+  SampledModel m;
+  m.law = Law::gathering;
+  m.states = {"a", "c", "dV", "dpsi", "r", "v"};
+  const double h = g.h;
+  const control::GatheringParams gp = g.gathering;
+  const double k2 = gp.speed_feedback, k4 = gp.course_feedback, k5 = gp.rate_feedback;
+  const double gamma = gp.speed_gain, L = gp.lookahead;
+  const Coefficients co(box);
+  const MeasurementBounds& mb = box.measurement;
+  const control::Slot slot = control::Slot::left();  // the right slot is its mirror image
+  const double X = std::abs(slot.distance * std::cos(slot.bearing)), Y = std::abs(slot.distance * std::sin(slot.bearing));
+  auto leader_bound = [&leader](const char* name) { return leader.valid ? leader.bound_from_start(name) : kInf; };
+  const double leader_du = leader_bound("du"), leader_v = leader_bound("v");
+  const double u_hi = box.speed.hi + leader_du;
+  const LeaderCourseRate lc = leader_course_rate(co, u_hi, leader_bound("dr"), leader_v, leader_bound("beta_step"),
+                                                 leader.applied_torque_share() * g.saturation.torque, h);
+  // The leader's course rate on average over a period, and the law's
+  // reading of it (its yaw rate at the sample) against that average: its
+  // side-slip rate and the rate's drift over half a period.
+  const double lc_mean = lc.sample + lc.change * h / 2;
+  const double lc_read = co.q_r.hi * lc.yaw_rate + co.q_v.hi * leader_v + lc.change * h / 2;
+  m.noise = Eigen::VectorXd(kN);
+  m.noise << mb.s1, mb.y1, mb.du, mb.psi, mb.dr, lc_mean, lc_read;
+  m.param_names = {"a_u", "a_r"};
+  m.force_sat = g.saturation.force;
+  m.torque_sat = g.saturation.torque;
+  m.force_gain = 0, m.torque_gain = 1;
+  m.subsystems = {kX};
+  m.lifts = {};
+  m.window_lifts = {50, 100, 250, 500, 1000};
+  m.start = Eigen::VectorXd::Zero(kX);
+  m.start(zA) = box.gathering_along, m.start(zC) = box.gathering_across;
+  // The law's branches stay out: the speed command inside its clamp, the
+  // follower on its slot's side of the leader's track.
+  const double u_l_lo = box.speed.lo - leader_du;
+  m.limits = {{zA, std::min(gp.max_extra_speed, 0.5 * u_l_lo) / gamma - mb.s1}, {zC, Y - 1.0 - mb.y1}};
+
+  const double V = box.speed.mid();
+  m.force_row = Eigen::RowVectorXd::Zero(kX);
+  m.force_row(zDV) = k2, m.force_row(zA) = k2 * gamma;
+  m.force_noise = Eigen::RowVectorXd::Zero(kN);
+  m.force_noise(nDu) = k2, m.force_noise(nS1) = k2 * gamma;
+  m.torque_row = Eigen::RowVectorXd::Zero(kX);
+  m.torque_row(zPs) = k4 + k5 * V / L, m.torque_row(zC) = k4 / L, m.torque_row(zRt) = k5;
+  m.torque_noise = Eigen::RowVectorXd::Zero(kN);
+  m.torque_noise(nPsi) = k4 + k5 * V / L, m.torque_noise(nY1) = k4 / L, m.torque_noise(nDr) = k5;
+  m.torque_noise(nLc) = -k5, m.torque_noise(nLb) = k5;
+
+  if (!co.usable() || !std::isfinite(leader_du) || !std::isfinite(leader_v) || !std::isfinite(lc_mean) ||
+      box.leader_curvature > 0 || !(u_l_lo > control::Gatherer::kMinSpeed) || !(L > 0) || !(gamma > 0)) {
+    m.params = {co.a_u, co.a_r};
+    m.nominal = {co.a_u.mid(), co.a_r.mid()};
+    m.step = [](const std::vector<double>&, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+      A = Eigen::MatrixXd::Identity(kX, kX);
+      E = Eigen::MatrixXd::Zero(kX, kN);
+    };
+    m.remainder = [](const Eigen::VectorXd&) { return Eigen::VectorXd::Constant(kX, kInf); };
+    return m;
+  }
+
+  Center c;
+  c.V = V;
+  c.a_u = co.a_u.mid(), c.a_r = co.a_r.mid(), c.q_r = co.q_r.mid(), c.q_v = co.q_v.mid();
+  c.kappa_u = c.a_u * co.x_uu.mid() * 2 * V;
+  c.rho_r = c.a_r * co.n_ur.mid() * V;
+  c.rho_v = c.a_r * co.n_uv.mid() * V;
+  auto continuous = [&](double a_u, double a_r) {
+    Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(kZ, kZ);
+    Z(zA, zDV) = 1;
+    Z(zC, zPs) = V;
+    Z(zDV, zF) = a_u, Z(zDV, zDV) = -c.kappa_u, Z(zDV, zDVK) = c.kappa_u;
+    Z(zPs, zRt) = 1 - c.q_r, Z(zPs, zV) = -c.q_v, Z(zPs, zLc) = -1;
+    Z(zV, zRt) = -V * c.q_r, Z(zV, zV) = -V * c.q_v;
+    Z(zRt, zG) = a_r, Z(zRt, zRt) = -c.rho_r, Z(zRt, zRtK) = c.rho_r, Z(zRt, zV) = -c.rho_v, Z(zRt, zVK) = c.rho_v;
+    return Z;
+  };
+  // x -> z at the sample (the law's force and torque from it), n -> z.
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(kZ, kX), Pn = Eigen::MatrixXd::Zero(kZ, kN);
+  for (int i = 0; i < kX; ++i) P(i, i) = 1;
+  P.row(zF) = m.force_row, P.row(zG) = m.torque_row;
+  Pn.row(zF) = m.force_noise, Pn.row(zG) = m.torque_noise;
+  P(zDVK, zDV) = P(zRtK, zRt) = P(zVK, zV) = 1;
+  Pn(zLc, nLc) = 1;
+  auto construct = [&](double a_u, double a_r, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+    const Eigen::MatrixXd Phi = (continuous(a_u, a_r) * h).exp().topRows(kX);
+    A = Phi * P;
+    E = Phi * Pn;
+  };
+  {
+    Eigen::MatrixXd A2, E2;
+    construct(c.a_u, c.a_r, c.A, c.E);
+    construct(2 * c.a_u, c.a_r, A2, E2);
+    c.A_force = A2 - c.A, c.E_force = E2 - c.E;
+    construct(c.a_u, 2 * c.a_r, A2, E2);
+    c.A_torque = A2 - c.A, c.E_torque = E2 - c.E;
+  }
+  const Eigen::MatrixXd Z_abs = continuous(co.a_u.hi, co.a_r.hi).cwiseAbs();
+  c.exp_abs = (Z_abs * h).exp();
+  {
+    Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(2 * kX, 2 * kX);
+    aug.topLeftCorner(kX, kX) = Z_abs.topLeftCorner(kX, kX);
+    aug.topRightCorner(kX, kX).setIdentity();
+    c.whole = (aug * h).exp().topRightCorner(kX, kX);
+  }
+  m.params = {co.a_u, co.a_r};
+  m.nominal = {c.a_u, c.a_r};
+  m.step = [c](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+    const double fu = p[0] / c.a_u - 1, fr = p[1] / c.a_r - 1;
+    A = c.A + fu * c.A_force + fr * c.A_torque;
+    E = c.E + fu * c.E_force + fr * c.E_torque;
+  };
+
+  // The torque the law applies beyond its linear row: the line of sight's
+  // atan against c / L, and its fed-forward rate L c' / (L^2 + c^2) against
+  // (V / L) dpsi, with c' = U sin(dpsi) + r_l (distance behind the leader),
+  // all as the law reads them.
+  const double dV_box = deviation(box.speed, V);
+  const double leader_slip = leader_v * leader_v / (2 * u_l_lo);
+  const double r_l = lc.yaw_rate;
+  auto torque_slack = [=](const Eigen::VectorXd& e) {
+    const double cm = e(zC) + mb.y1, dm = e(zPs) + mb.psi;
+    const double slip = e(zV) * e(zV) / (2 * std::max(0.1, u_l_lo - e(zDV)));
+    const double U = u_hi + leader_slip + e(zDV) + slip + mb.du;  // the follower's speed as read
+    const double U_gap = dV_box + leader_du + leader_slip + e(zDV) + slip + mb.du;
+    const double behind = e(zA) + mb.s1 + X;
+    const double x = cm / L;
+    const double c_rate = U * std::sin(std::min(dm, M_PI / 2)) + r_l * behind;
+    const double los = std::abs(k4) * x * x * x / 3;
+    const double fed = std::abs(k5) * (c_rate * cm * cm / (L * L * L) +
+                                       (U_gap * dm + U * dm * dm * dm / 6 + r_l * behind) / L);
+    return los + fed;
+  };
+  m.feedback_slack = [torque_slack](const Eigen::VectorXd& e) { return Eigen::Vector2d(0.0, torque_slack(e)); };
+
+  const double leader_du_rate = co.a_u.hi * (leader.applied_force_share() * g.saturation.force +
+                                             co.dX_uu * u_hi * u_hi +
+                                             (co.dX_vv + 4 * magnitude(co.x_vv)) * leader_v * leader_v);
+  const control::Saturation sat = g.saturation;
+  const Eigen::VectorXd noise = m.noise;
+  const Eigen::RowVectorXd Fr = m.force_row.cwiseAbs(), Fn = m.force_noise.cwiseAbs();
+  const Eigen::RowVectorXd Gr = m.torque_row.cwiseAbs(), Gn = m.torque_noise.cwiseAbs();
+  const double max_speed = box.nominal.max_speed;
+  const double lc_change = lc.change;
+  m.remainder = [c, co, box, sat, noise, Fr, Fn, Gr, Gn, torque_slack, X, Y, V, u_hi, u_l_lo, dV_box, leader_du,
+                 leader_slip, leader_du_rate, lc_mean, lc_change, gamma, max_speed, h](const Eigen::VectorXd& e) {
+    const Eigen::VectorXd bad = Eigen::VectorXd::Constant(kX, kInf);
+    const double F = std::min(Fr.dot(e) + Fn.dot(noise), sat.force);
+    const double G = std::min(Gr.dot(e) + Gn.dot(noise) + torque_slack(e), sat.torque);
+    // The speed command stays below the top speed, and the law's clamp on the force inactive.
+    const double u_top = u_hi + leader_slip + gamma * (e(zA) + noise(nS1));
+    if (u_top > max_speed || F > co.hat_m_u * (max_speed - (u_top + e(zDV))) / h) return bad;
+    Eigen::VectorXd z0(kZ);
+    z0 << e, F, G, e(zDV), e(zRt), e(zV), lc_mean;
+    const Eigen::VectorXd free_env = c.exp_abs * z0, free_moved = free_env - z0;
+    Eigen::VectorXd env, moved;
+    auto rates = [&](const Eigen::VectorXd& w, Eigen::VectorXd& next) {
+      const Eigen::VectorXd spread = c.whole * w;
+      env = free_env.head(kX) + spread;
+      moved = free_moved.head(kX) + spread;
+      const double ui_lo = u_l_lo - env(zDV), ui_hi = u_hi + leader_slip + env(zDV);
+      if (ui_lo < std::max(0.1, control::kSlipFadeTo) || env(zPs) > 0.5) return false;
+      const double vi = env(zV), ri = env(zRt), d = env(zPs);
+      const Interval u{ui_lo, ui_hi}, u2{2 * ui_lo, 2 * ui_hi};
+      const double slip_speed = vi * vi / (2 * ui_lo);  // hypot(u, v) - u
+      next.resize(kX);
+      // The frame turns with the leader's course; its rate moves inside the period.
+      const double lc_now = lc_mean + lc_change * h;
+      next(zA) = slip_speed + ui_hi * d * d / 2 + lc_now * (env(zC) + Y);
+      next(zC) = (dV_box + leader_du + leader_slip + env(zDV) + slip_speed) * d + ui_hi * d * d * d / 6 +
+                 lc_now * (env(zA) + X);
+      next(zDV) = co.a_u.hi * (co.dX_uu * ui_hi * ui_hi + co.dX_vv * vi * vi) +
+                  deviation(product(product(co.a_u, co.x_uu), u2), c.kappa_u) * moved(zDV) +
+                  co.a_u.hi * magnitude(co.x_vv) * 2 * vi * moved(zV) + leader_du_rate;
+      const double u_dot = co.a_u.hi * F + next(zDV) + c.kappa_u * moved(zDV);
+      next(zV) = deviation(product(u, co.q_r), V * c.q_r) * ri + deviation(product(u, co.q_v), V * c.q_v) * vi +
+                 co.q_vv.hi * vi * vi;
+      const double v_dot = ui_hi * (co.q_r.hi * ri + co.q_v.hi * vi) + co.q_vv.hi * vi * vi;
+      next(zPs) = deviation(co.q_r, c.q_r) * ri + deviation(co.q_v, c.q_v) * vi + co.q_vv.hi * vi * vi / ui_lo +
+                  v_dot * vi * vi / (ui_lo * ui_lo * ui_lo) + vi * u_dot / (ui_lo * ui_lo) + lc_change * h;
+      next(zRt) = yaw_rate_rest(co, u, vi, ri, moved(zDV), moved(zV), moved(zRt), c.rho_r, c.rho_v) +
+                  co.a_r.hi * torque_slack(env);
+      return next.allFinite() && next.maxCoeff() <= 1e6;
+    };
+    Eigen::VectorXd w;
+    if (!verified_rates(rates, kX, w)) return bad;
+    return Eigen::VectorXd(c.whole * w);
+  };
+  return m;
+}
+
+LawCertificate gathering_admission(LawCertificate cert, const control::Gains& g) {
+  if (!cert.valid) return cert;
+  // The window set inside the keeping law's admissible set (Gatherer::ready):
+  // the distance to the slot below handover_ds, and the bearing error, the
+  // line of sight's turn plus the follower's course error, below handover_dtheta.
+  const control::Slot slot = control::Slot::left();
+  const double dist = std::hypot(cert.bounds(zA), cert.bounds(zC));
+  const double bearing = dist < slot.distance ? std::asin(dist / slot.distance) + cert.bounds(zPs) : kInf;
+  if (!(dist < g.gathering.handover_ds) || !(bearing < g.gathering.handover_dtheta)) {
+    cert.valid = false;
+    cert.reason = fmt::format(
+        "the window set is not inside the keeping law's admissible set (distance to the slot {:.3g} m, bearing error "
+        "{:.3g} rad; handover at {} m, {} rad)",
+        dist, bearing, g.gathering.handover_ds, g.gathering.handover_dtheta);
+  }
+  return cert;
+}
+
+}  // namespace shoal::design
