@@ -244,3 +244,4 @@ certificate:
       force_share: 0
       torque_share: 0
       periods: 0
+      admissible_periods: -1

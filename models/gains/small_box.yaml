@@ -251,6 +251,7 @@ certificate:
       force_share: 0.4568203125
       torque_share: 0.385380342508
       periods: 3250
+      admissible_periods: 750
       window: true
       transient:
         a: 2.00199912848

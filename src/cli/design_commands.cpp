@@ -54,6 +54,7 @@ ordered_json law_json(const ds::LawCertificate& c) {
   j["torque_share"] = c.torque_share;
   j["sector"] = {c.force_sector, c.torque_sector};  // 1, 1: saturation shown inactive
   if (c.law == ds::Law::gathering || c.window) j["periods"] = c.periods;
+  if (c.law == ds::Law::gathering) j["admissible_periods"] = c.admissible_periods;
   if (c.window) {
     j["window"] = true;
     ordered_json t = ordered_json::object();
@@ -77,7 +78,7 @@ std::string law_line(const ds::LawCertificate& c) {
                      c.torque_sector);
   else
     s += fmt::format("; feedback at most {:.0f} % / {:.0f} % of F_s / G_s", 100 * c.force_share, 100 * c.torque_share);
-  if (c.law == ds::Law::gathering) s += fmt::format("; admissible set within {} periods", c.periods);
+  if (c.law == ds::Law::gathering) s += fmt::format("; admissible set within {} periods", c.admissible_periods);
   if (c.window) {
     s += fmt::format("; window form: the bounds hold once {} consecutive samples are within them, reached within {} "
                      "periods from the start set; meanwhile within:",

@@ -52,10 +52,11 @@ struct LawCertificate {
   // raw feedback stays within this factor of its level, so the applied one
   // is theta times it, theta in [1 / factor, 1]. 1: no sector bound.
   double force_sector = 1, torque_sector = 1;
-  // Gathering: periods after which the comparison system is inside the
-  // keeping law's admissible set, from the uncertainty file's initial set.
   // Window certificates: periods until the window set is reached.
   int periods = 0;
+  // Gathering: periods after which every sample is inside the keeping law's
+  // admissible set, from the uncertainty file's initial set (-1: none).
+  int admissible_periods = -1;
   // A window certificate (certify_window), for parameters that stay in one
   // of its pieces (`cuts`): from the start set |e_0| <= absorbing (with the
   // law's held force at the start its feedforward, as a resumed law has it),

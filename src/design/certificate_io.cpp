@@ -108,6 +108,7 @@ void emit_law(YAML::Emitter& out, const LawCertificate& c) {
     out << YAML::Key << "sector" << YAML::Value << YAML::Flow << YAML::BeginSeq << c.force_sector << c.torque_sector
         << YAML::EndSeq;
   if (c.law == Law::gathering || c.window) out << YAML::Key << "periods" << YAML::Value << c.periods;
+  if (c.law == Law::gathering) out << YAML::Key << "admissible_periods" << YAML::Value << c.admissible_periods;
   if (c.window) {
     out << YAML::Key << "window" << YAML::Value << true;
     out << YAML::Key << "transient" << YAML::Value << YAML::BeginMap;
@@ -246,6 +247,7 @@ LawCertificate read_law(control::KeyReader r, Law law) {
   }
   c.window = r.has("window") && r.flag("window");
   if (law == Law::gathering || c.window) c.periods = static_cast<int>(r.number("periods", 0, 1e9));
+  if (law == Law::gathering) c.admissible_periods = static_cast<int>(r.number("admissible_periods", -1, 1e9));
   if (c.window) {
     control::KeyReader t = r.child("transient");
     c.transient = Eigen::VectorXd::Zero(n);
@@ -372,8 +374,8 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
                           c.torque_sector, s.force_sector, s.torque_sector);
     } else if (!no_larger(c.rho, s.rho)) {
       r.why = fmt::format("rho(M) = {:.6g}, stored {:.6g}", c.rho, s.rho);
-    } else if (s.law == Law::gathering && c.periods > s.periods) {
-      r.why = fmt::format("{} periods to the admissible set, stored {}", c.periods, s.periods);
+    } else if (s.law == Law::gathering && c.admissible_periods > s.admissible_periods) {
+      r.why = fmt::format("{} periods to the admissible set, stored {}", c.admissible_periods, s.admissible_periods);
     } else if (s.window && c.periods > s.periods) {
       r.why = fmt::format("{} periods to the window set, stored {}", c.periods, s.periods);
     } else {

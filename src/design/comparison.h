@@ -62,6 +62,10 @@ struct SampledModel {
   // The parameters that scale the saturated feedback force and torque and
   // nothing else (-1: none; with_sector needs them).
   int force_gain = -1, torque_gain = -1;
+  // A target set whose entry a window certificate reports (its
+  // admissible_periods), as a test on a bound on |e| (monotone: true for a
+  // bound, true for every smaller one); empty: none.
+  std::function<bool(const Eigen::VectorXd& bound)> target;
   // The window certificate's start set where the law states one (gathering:
   // its initial offset from the slot); empty: the largest of a few
   // fractions of the window bound that closes.

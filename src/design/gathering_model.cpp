@@ -54,6 +54,20 @@ constexpr int kX = zV + 1;
 // (averaged over the period) and what the law's reading of it misses.
 enum N : int { nS1, nY1, nDu, nPsi, nDr, nLc, nLb, kN };
 
+// A bound on |e| inside the keeping law's admissible set (Gatherer::ready):
+// the distance to the slot below handover_ds, and the bearing error, the
+// line of sight's turn plus the follower's course error, below
+// handover_dtheta (and the slot, not its mirror ahead, within 2 handover_ds).
+bool inside_handover(const Eigen::VectorXd& bound, const control::GatheringParams& gp, double* dist_out = nullptr,
+                     double* bearing_out = nullptr) {
+  const control::Slot slot = control::Slot::left();
+  const double dist = std::hypot(bound(zA), bound(zC));
+  const double bearing = dist < slot.distance ? std::asin(dist / slot.distance) + bound(zPs) : kInf;
+  if (dist_out) *dist_out = dist;
+  if (bearing_out) *bearing_out = bearing;
+  return dist < gp.handover_ds && bearing < gp.handover_dtheta;
+}
+
 struct Center {
   double V = 0, a_u = 0, a_r = 0, q_r = 0, q_v = 0, kappa_u = 0, rho_r = 0, rho_v = 0;
   Eigen::MatrixXd A, E, A_force, E_force, A_torque, E_torque;
@@ -93,6 +107,7 @@ SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box,
   m.subsystems = {kX};
   m.lifts = {};
   m.window_lifts = {50, 100, 250, 500, 1000};
+  m.target = [gp](const Eigen::VectorXd& bound) { return inside_handover(bound, gp); };
   m.start = Eigen::VectorXd::Zero(kX);
   m.start(zA) = box.gathering_along, m.start(zC) = box.gathering_across;
   // The law's branches stay out: the speed command inside its clamp, the
@@ -255,13 +270,8 @@ SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box,
 
 LawCertificate gathering_admission(LawCertificate cert, const control::Gains& g) {
   if (!cert.valid) return cert;
-  // The window set inside the keeping law's admissible set (Gatherer::ready):
-  // the distance to the slot below handover_ds, and the bearing error, the
-  // line of sight's turn plus the follower's course error, below handover_dtheta.
-  const control::Slot slot = control::Slot::left();
-  const double dist = std::hypot(cert.bounds(zA), cert.bounds(zC));
-  const double bearing = dist < slot.distance ? std::asin(dist / slot.distance) + cert.bounds(zPs) : kInf;
-  if (!(dist < g.gathering.handover_ds) || !(bearing < g.gathering.handover_dtheta)) {
+  double dist = 0, bearing = 0;
+  if (!inside_handover(cert.bounds, g.gathering, &dist, &bearing) || cert.admissible_periods < 0) {
     cert.valid = false;
     cert.reason = fmt::format(
         "the window set is not inside the keeping law's admissible set (distance to the slot {:.3g} m, bearing error "

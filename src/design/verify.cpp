@@ -543,7 +543,7 @@ RunResult run_gathering(const control::Gains& g, const UncertaintyBox& box, cons
   const double h = g.h;
   // At least the certified number of periods, so that not arriving is an exceedance.
   const std::uint64_t periods = std::max<std::uint64_t>(period_count(o.duration, h),
-                                                        static_cast<std::uint64_t>(std::max(0, cert.periods)) + 1);
+                                                        static_cast<std::uint64_t>(std::max(0, cert.admissible_periods)) + 1);
   const double leader_s0 = box.gathering_along + slot_behind(slot) + 100;
   const guidance::Path lane = arc(0, path_length(leader_s0 + d.speed * double(periods) * h + 100));
   control::PathFollower leader_law(model, g, &lane, leader_s0);
@@ -657,7 +657,7 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
   if (cert.window)
     for (const std::string& n : names)
       rep.variables.push_back({n + " (from t=0)", 0.0, cert.transient(index_of(cert, n))});
-  if (law == Law::gathering) rep.variables.push_back({"periods", 0.0, double(cert.periods)});
+  if (law == Law::gathering) rep.variables.push_back({"periods", 0.0, double(cert.admissible_periods)});
   // The largest value over the runs, the run it came from, the runs above the bound.
   auto gather = [](VariableReport& v, double value, int run) {
     if (v.worst_run < 0 || value > v.observed) {

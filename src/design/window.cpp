@@ -114,7 +114,7 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
     for (double alpha : {1.0, 0.5, 0.25, 0.125, 0.0}) starts.push_back(alpha * x);
   }
   Eigen::VectorXd start, transient;
-  int periods = 0;
+  int periods = 0, target_periods = -1;
   double force = 0, torque = 0;
   for (const Eigen::VectorXd& s : starts) {
     // The first N + 1 samples: the least X >= max_i (U_i s + partial_i(X)).
@@ -173,6 +173,9 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
     double f = feedback(model, p, model.force_row, model.force_noise, s, disturbance(X, &good), 0, N);
     double g = feedback(model, p, model.torque_row, model.torque_noise, s, disturbance(X, &good), 0, N);
     bool reached = (Y.array() <= x.array()).all();
+    // Two blocks in a row inside the target keep every later one there
+    // (each block is bounded by the larger of the two before it).
+    int in_target = model.target && model.target(X) ? N : -1;
     while (good && !reached && m < 1000) {
       const Eigen::VectorXd Z = Y.cwiseMax(Y_prev);
       const Eigen::VectorXd d = disturbance(Z, &good);
@@ -183,11 +186,13 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
       Y_prev = Y;
       Y = next;
       ++m;
+      if (in_target < 0 && model.target && model.target(Y) && model.target(Y_prev)) in_target = N + m * N;
       reached = (Y.array() <= x.array()).all() && (Y_prev.array() <= x.array()).all();
     }
     if (!good || !reached) continue;
     // Every sample: within X until the window holds, within x after.
     start = s, transient = X.cwiseMax(x), periods = N + m * N, force = f, torque = g;
+    target_periods = model.target && model.target(x) && in_target < 0 ? periods : in_target;
     break;
   }
   if (start.size() == 0) return fail("no start set from which the window set is reached");
@@ -199,6 +204,7 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
   cert.transient = transient;
   cert.bounds = x;
   cert.periods = periods;
+  cert.admissible_periods = target_periods;
   cert.valid = true;
   return cert;
 }
@@ -226,6 +232,9 @@ LawCertificate certify_window(const SampledModel& model, int periods, int subdiv
       out.transient = out.transient.cwiseMax(c.transient);
       out.absorbing = out.absorbing.cwiseMin(c.absorbing);
       out.periods = std::max(out.periods, c.periods);
+      out.admissible_periods = out.admissible_periods < 0 || c.admissible_periods < 0
+                                   ? -1
+                                   : std::max(out.admissible_periods, c.admissible_periods);
       out.force_share = std::max(out.force_share, c.force_share);
       out.torque_share = std::max(out.torque_share, c.torque_share);
       if (c.rho > out.rho) out.M = c.M, out.c = c.c, out.rho = c.rho;

@@ -292,15 +292,16 @@ TEST(Design, ShippedCertificateBoundsShrinkWithTheBox) {
   }
 }
 
-// The same for the small box's three certificates (path following,
-// formation keeping, avoidance in formation), each recomputed in its stored
-// form with the leader's certificate of the shrunk box.
+// The same for the small box's four certificates, each recomputed in its
+// stored form with the leader's certificate of the shrunk box (gathering's
+// from the same initial offset, which scaling leaves as it is: neither its
+// bounds nor its periods to the admissible set may grow).
 TEST(Design, SmallBoxCertificatesShrinkWithTheBox) {
   const std::string file = SHOAL_SOURCE_DIR "/models/gains/small_box.yaml";
   const control::Gains g = control::load_gains(file);
   const auto cert = parse_certificate(control::read_text_file(file, "gains"), file);
   ASSERT_TRUE(cert.has_value());
-  ASSERT_GE(cert->laws.size(), 3u);
+  ASSERT_EQ(cert->laws.size(), 4u);
   const UncertaintyBox box = load_uncertainty(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv_small.yaml", paper_auv());
   auto redo = [](const SampledModel& m, const LawCertificate& s) {
     if (s.window) return certify_window(m, s.lift, s.subdivisions);
@@ -311,23 +312,25 @@ TEST(Design, SmallBoxCertificatesShrinkWithTheBox) {
     out.push_back(redo(path_following_model(g, b), cert->laws[0]));
     out.push_back(redo(formation_model(g, b, out[0]), cert->laws[1]));
     out.push_back(redo(avoidance_model(g, b, out[0]), cert->laws[2]));
+    out.push_back(gathering_admission(redo(gathering_model(g, b, out[0]), cert->laws[3]), g));
     return out;
   };
   const std::vector<LawCertificate> full = all(box);
-  for (std::size_t l = 0; l < 3; ++l) {
+  for (std::size_t l = 0; l < 4; ++l) {
     ASSERT_TRUE(full[l].valid) << law_name(cert->laws[l].law) << ": " << full[l].reason;
     for (Eigen::Index i = 0; i < full[l].bounds.size(); ++i)
       EXPECT_NEAR(full[l].bounds(i), cert->laws[l].bounds(i), 1e-6 * cert->laws[l].bounds(i));
   }
   for (double f : {0.5, 0.0}) {
     const std::vector<LawCertificate> c = all(box.scaled(f));
-    for (std::size_t l = 0; l < 3; ++l) {
+    for (std::size_t l = 0; l < 4; ++l) {
       SCOPED_TRACE(std::string(law_name(full[l].law)) + " at " + std::to_string(f));
       ASSERT_TRUE(c[l].valid) << c[l].reason;
       for (Eigen::Index i = 0; i < c[l].bounds.size(); ++i)
         EXPECT_LE(c[l].bounds(i), full[l].bounds(i) * (1 + 1e-9)) << c[l].states[static_cast<std::size_t>(i)];
       for (Eigen::Index i = 0; i < c[l].transient.size(); ++i)
         EXPECT_LE(c[l].transient(i), full[l].transient(i) * (1 + 1e-9)) << c[l].states[static_cast<std::size_t>(i)];
+      EXPECT_LE(c[l].admissible_periods, full[l].admissible_periods);
     }
   }
 }

@@ -1,4 +1,5 @@
-// The path-following model against the plant it stands for. From random
+// The path-following model against the plant it stands for (and, below,
+// the formation-keeping and gathering models against theirs). From random
 // errors inside (half) the shipped certificate's bounds, one period of the
 // law and the nonlinear vehicle on a straight lane lands where the model's
 // linear part says, within the model's own remainder bound: a brute-force
@@ -11,6 +12,7 @@
 
 #include "control/avoidance.h"
 #include "control/formation.h"
+#include "control/gathering.h"
 #include "control/saturation.h"
 #include "control/gains.h"
 #include "control/path_following.h"
@@ -64,9 +66,10 @@ struct Tally {
   // The linear part carries the motion: what it misses (the nonlinear terms)
   // is a small share of how far the errors move in a period. Prints the
   // figures next to the worst observed / remainder ratios.
-  void expect_linear_part_carries_the_motion(const std::string& law, const std::vector<std::string>& states) const {
+  void expect_linear_part_carries_the_motion(const std::string& law, const std::vector<std::string>& states,
+                                             double share = 0.02) const {
     const auto n = static_cast<Eigen::Index>(states.size());
-    for (Eigen::Index i = 0; i < n; ++i) EXPECT_LT(missed(i), 0.02 * moved(i)) << law << " " << states[std::size_t(i)];
+    for (Eigen::Index i = 0; i < n; ++i) EXPECT_LT(missed(i), share * moved(i)) << law << " " << states[std::size_t(i)];
     std::printf("%s, observed / remainder bound, worst per state:", law.c_str());
     for (Eigen::Index i = 0; i < n; ++i) std::printf(" %s %.3f", states[std::size_t(i)].c_str(), worst_ratio(i));
     std::printf("\n%s, missed / moved:", law.c_str());
@@ -275,6 +278,78 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
     }
   }
   tally.expect_linear_part_carries_the_motion("formation keeping", m.states);
+}
+
+// Gathering's model (gathering_model.cpp) against the Gatherer on the
+// plant: from offsets and motions inside half the certificate's transient
+// bounds (where the law's approach runs; all of them at once, with signs at
+// random, would saturate the force), one period lands within the remainder
+// of the linear prediction. The leader goes straight on with
+// a speed and course error, on its feedforward.
+TEST(SwayModel, OnePeriodOfTheGathererLiesWithinTheRemainderOfTheLinearPrediction) {
+  const control::Gains g = control::load_gains(kRoot + "/models/gains/small_box.yaml");
+  const vehicle::Params nominal = vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml");
+  const UncertaintyBox box = load_uncertainty(kRoot + "/models/uncertainty/paper_auv_small.yaml", nominal);
+  const LawCertificate leader = certify(path_following_model(g, box));
+  ASSERT_TRUE(leader.valid) << leader.reason;
+  const SampledModel m = gathering_model(g, box, leader);
+  const LawCertificate cert = certify_gathering(g, box, leader);
+  ASSERT_TRUE(cert.valid) << cert.reason;
+  const auto n = static_cast<Eigen::Index>(m.states.size());
+  ASSERT_EQ(n, 6);
+  const double h = g.h;
+  const control::Slot slot = control::Slot::left();
+  const vehicle::Integrator leader_plant(nominal);
+
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Tally tally(n);
+  for (std::uint64_t corner : {std::uint64_t{0}, std::uint64_t{0x1555}, std::uint64_t{0x0aaa}, ~std::uint64_t{0}}) {
+    const vehicle::Params plant = corner == 0 ? nominal : box.corner(corner);
+    const vehicle::Integrator follower_plant(plant);
+    Eigen::MatrixXd A, E;
+    m.step({1 / plant.m_u(), 1 / plant.m_r()}, A, E);
+    for (int draw = 0; draw < 100; ++draw) {
+      const double V = draw % 3 == 0 ? box.speed.lo : draw % 3 == 1 ? box.speed.hi : box.speed.mid();
+      Eigen::VectorXd x0(n);
+      for (Eigen::Index i = 0; i < n; ++i) x0(i) = 0.5 * cert.transient(i) * unit(rng);
+      const double du_l = leader.bound_from_start("du") * unit(rng), psi_l = leader.bound_from_start("psi") * unit(rng);
+      vehicle::State xl;
+      xl.x = 300, xl.u = V + du_l, xl.psi = psi_l;
+      // The follower at (a, c) from the slot point in the leader's course frame.
+      const guidance::Vec2 sp = control::slot_point(xl, slot);
+      const double cl = std::cos(psi_l), sl = std::sin(psi_l);
+      vehicle::State xf;
+      xf.x = sp.x() + x0(0) * cl - x0(1) * sl;
+      xf.y = sp.y() + x0(0) * sl + x0(1) * cl;
+      xf.u = xl.u + x0(2);
+      xf.r = x0(4);
+      xf.v = x0(5);
+      xf.psi = psi_l + x0(3) - control::side_slip(xf.u, xf.v);
+      control::Gatherer gatherer(nominal, g, slot);
+      const control::Command c = gatherer.update(xl, xf, xl.u);
+      ASSERT_FALSE(c.saturated);
+      vehicle::Input leader_in;
+      leader_in.F = vehicle::d_u(nominal, xl.u, 0);
+      xl = leader_plant.advance(xl, leader_in, h);
+      xf = follower_plant.advance(xf, c.input, h);
+      const double course_l = xl.psi + control::side_slip(xl.u, xl.v);
+      const guidance::Vec2 sp1 = control::slot_point(xl, slot);
+      const double c1 = std::cos(course_l), s1 = std::sin(course_l);
+      Eigen::VectorXd got(n);
+      got << (xf.x - sp1.x()) * c1 + (xf.y - sp1.y()) * s1, -(xf.x - sp1.x()) * s1 + (xf.y - sp1.y()) * c1,
+          xf.u - std::hypot(xl.u, xl.v), control::wrap_angle(xf.psi + control::side_slip(xf.u, xf.v) - course_l), xf.r,
+          xf.v;
+      // No measurement errors; the leader's course does not turn.
+      const Eigen::VectorXd noise = Eigen::VectorXd::Zero(E.cols());
+      tally.add(m, x0, got, A * x0 + E * noise, corner == 0,
+                "corner " + std::to_string(corner) + " draw " + std::to_string(draw));
+    }
+  }
+  // Its course errors are larger (tenths of a radian in the approach): the
+  // along-track offset's second-order geometry, U dpsi^2 / 2, is a few
+  // per cent of its motion.
+  tally.expect_linear_part_carries_the_motion("gathering", m.states, 0.05);
 }
 
 }  // namespace

@@ -45,6 +45,7 @@ LawCertificate hand_made(Law law, const std::vector<std::string>& states, const 
   c.rho = 0.5;
   c.bounds = Eigen::Map<const Eigen::VectorXd>(bounds.data(), n);
   c.periods = periods;
+  c.admissible_periods = periods;
   c.valid = true;
   return c;
 }
