@@ -44,6 +44,7 @@ gathering:
   handover_ds: 1.5     # m
   handover_dtheta: 0.15  # rad
   lookahead: 12        # m, line-of-sight distance onto the approach line
+  keep_clear: 10       # m, from other vehicles (its own leader too) and obstacles while gathering
   # gathering's own speed and course loops (before: path following's k2, k4, k5,
   # the hand-tuned values below)
   speed_feedback: -1460     # N per m/s

@@ -36,6 +36,7 @@ gathering:
   handover_ds: 1.5
   handover_dtheta: 0.15
   lookahead: 12
+  keep_clear: 10
   speed_feedback: -1460
   course_feedback: -677
   rate_feedback: -2707

@@ -32,6 +32,7 @@ struct DesignOptions {
   std::string uncertainty = std::string(SHOAL_SOURCE_DIR) + "/models/uncertainty/paper_auv.yaml";
   std::string start = std::string(SHOAL_SOURCE_DIR) + "/models/gains/hand_tuned.yaml";
   std::string gains, out, law = "all", search = "all";
+  std::vector<std::string> overrides;  // synth: values of the start file replaced
   int evaluations = 400, runs = 200;
   std::uint64_t seed = 1;
   double duration = 300, settle = 150;
@@ -94,7 +95,7 @@ std::string law_line(const ds::LawCertificate& c) {
 void synth_command(const DesignOptions& o) {
   const vehicle::Params params = vehicle::load_params(o.vehicle);
   const ds::UncertaintyBox box = ds::load_uncertainty(o.uncertainty, params);
-  const control::Gains start = control::load_gains(o.start);
+  const control::Gains start = control::load_gains_with(o.start, o.overrides);
   ds::SynthesisOptions so;
   so.evaluations = o.evaluations;
   so.path_following_only = o.search == "path_following";
@@ -263,6 +264,8 @@ void add_design_commands(CLI::App& app) {
   common(s);
   s->add_option("--start", o.start, "gains file the search starts from (and takes the fixed parameters of)")
       ->check(CLI::ExistingFile);
+  s->add_option("--set", o.overrides,
+                "replace a value of the start file, section.key=value (repeatable; e.g. gathering.keep_clear=8)");
   s->add_option("--out", o.out, "gains file to write")->required();
   s->add_option("--evaluations", o.evaluations, "certificate evaluations per law")->check(CLI::Range(10, 100000));
   s->add_option("--search", o.search, "the laws whose gains are searched (the others keep the start file's)")

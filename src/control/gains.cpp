@@ -15,6 +15,29 @@ Gains load_gains(const std::string& path) {
   return parse_gains(read_text_file(path, "gains file"), path);
 }
 
+Gains load_gains_with(const std::string& path, const std::vector<std::string>& overrides) {
+  if (overrides.empty()) return load_gains(path);
+  YAML::Node root = load_yaml_text(read_text_file(path, "gains file"), path);
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    const std::string where = o.substr(0, eq);
+    const auto dot = where.find('.');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == o.size() || where.find('.', dot + 1) != std::string::npos)
+      throw InputError(path, 0, fmt::format("override '{}' must read section.key=value or key=value", o));
+    const std::string section = dot == std::string::npos ? "" : where.substr(0, dot);
+    const std::string key = dot == std::string::npos ? where : where.substr(dot + 1);
+    YAML::Node parent = section.empty() ? root : root[section];
+    if (!parent || !parent.IsMap() || !parent[key] || !parent[key].IsScalar())
+      throw InputError(path, 0, fmt::format("override '{}': the file has no value '{}' to replace", o, where));
+    parent[key] = o.substr(eq + 1);
+  }
+  YAML::Emitter out;
+  out << root;
+  std::string source = path + " with";
+  for (const std::string& o : overrides) source += " " + o;
+  return parse_gains(out.c_str(), source);
+}
+
 Gains parse_gains(const std::string& text, const std::string& path) {
   const YAML::Node root = load_yaml_text(text, path);
   KeyReader r(path, root, "");
@@ -70,6 +93,7 @@ Gains parse_gains(const std::string& text, const std::string& path) {
     k.handover_ds = a.number("handover_ds", 0, 100);
     k.handover_dtheta = a.number("handover_dtheta", 0, 3.2);
     k.lookahead = a.number("lookahead", 0.1, 1000);
+    k.keep_clear = a.number("keep_clear", 0, 1000);
     // Feedback that opposes the error: negative, as in path following.
     k.speed_feedback = a.number("speed_feedback", -1e6, 0);
     k.course_feedback = a.number("course_feedback", -1e6, 0);

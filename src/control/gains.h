@@ -48,6 +48,9 @@ struct GatheringParams {
   double handover_ds = 1.5;     // |s - s*| below this (m) ...
   double handover_dtheta = 0.15;  // ... and |theta - theta*| below this (rad)
   double lookahead = 12.0;      // m, line-of-sight distance along the approach
+  // m: within this distance of another vehicle (its own leader included) or
+  // an obstacle the follower steers away and slows down (Gatherer::update).
+  double keep_clear = 10.0;
   // The speed and course loops of gathering, F = speed_feedback (u - u_cmd),
   // G = course_feedback (chi - chi_cmd) + rate_feedback r: their own gains,
   // not path following's. They work far from the small-error region the
@@ -74,5 +77,10 @@ Gains load_gains(const std::string& path);
 // The same from text already read; `source` names the file in messages and
 // becomes Gains::source.
 Gains parse_gains(const std::string& text, const std::string& source);
+// A gains file with some of its values replaced before it is read: each
+// override is "section.key=value" (or "key=value" at the top level) and
+// must name a key the file has; the result is checked like the file itself.
+// A malformed override or an unknown key is an InputError naming it.
+Gains load_gains_with(const std::string& path, const std::vector<std::string>& overrides);
 
 }  // namespace shoal::control

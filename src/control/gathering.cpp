@@ -12,7 +12,8 @@ Gatherer::Gatherer(const vehicle::Params& follower, const Gains& gains, Slot slo
       slot_(slot) {}
 
 Command Gatherer::update(const vehicle::State& leader, const vehicle::State& f, double leader_speed,
-                         const guidance::Vec2* others, int n_others, double keep_clear) {
+                         const guidance::Vec2* others, int n_others) {
+  const double keep_clear = g_.keep_clear;
   const double leader_course = leader.psi + side_slip(leader.u, leader.v);
   const double c = std::cos(leader_course), s = std::sin(leader_course);
   const guidance::Vec2 slot = slot_point(leader, slot_);

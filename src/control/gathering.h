@@ -29,11 +29,12 @@ class Gatherer {
   Gatherer(const vehicle::Params& follower, const Gains& gains, Slot slot);
   void set_slot(Slot slot) { slot_ = slot; }
 
-  // `others`: positions of the other vehicles nearby (not the leader). Within
-  // keep_clear metres the follower steers away from them and slows down for
-  // one ahead of it, so that two followers changing sides do not meet.
+  // `others`: positions of the other vehicles and obstacle points nearby.
+  // Within gathering.keep_clear metres the follower steers away from them and
+  // slows down for one ahead of it, so that two followers changing sides do
+  // not meet.
   Command update(const vehicle::State& leader, const vehicle::State& follower, double leader_speed,
-                 const guidance::Vec2* others = nullptr, int n_others = 0, double keep_clear = 10.0);
+                 const guidance::Vec2* others = nullptr, int n_others = 0);
   // Inside the keeping law's admissible set at the last update.
   bool ready() const { return ready_; }
   // Signed distances of the follower from the slot point along and across

@@ -68,7 +68,7 @@ void emit_gains(YAML::Emitter& out, const control::Gains& g) {
   out << YAML::Key << "gathering" << YAML::Value << YAML::BeginMap;
   for (const auto& [k, v] : {std::pair{"speed_gain", a.speed_gain}, {"max_extra_speed", a.max_extra_speed},
                              {"handover_ds", a.handover_ds}, {"handover_dtheta", a.handover_dtheta},
-                             {"lookahead", a.lookahead},
+                             {"lookahead", a.lookahead}, {"keep_clear", a.keep_clear},
                              {"speed_feedback", a.speed_feedback},
                              {"course_feedback", a.course_feedback},
                              {"rate_feedback", a.rate_feedback}})
@@ -352,7 +352,7 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
       case Law::avoidance: r.recomputed = redo(avoidance_model(g, box, pf), s); break;
       case Law::gathering:
         // A stored window certificate is redone with its lift; anything else is certified afresh.
-        r.recomputed = s.window ? gathering_admission(redo(gathering_model(g, box, pf), s), g)
+        r.recomputed = s.window ? gathering_admission(redo(gathering_model(g, box, pf), s), g, box.measurement)
                                 : certify_gathering(g, box, pf);
         break;
     }

@@ -12,7 +12,7 @@
 // feedback slack. Coordinates, in the frame of the leader's course chi_l
 // (Gatherer's along and across):
 //     a'    = dV + (U cos dpsi - U_l - dV) + chi_l' (c + Y)
-//     c'    = V dpsi + (U sin dpsi - V dpsi) - chi_l' (a + X)
+//     c'    = V dpsi + (U sin dpsi - V dpsi) + chi_l' (X - a)
 //     dV'   = a_u F - kappa_u (dV - dV_k) - U_l'
 //     dpsi' = (1 - q_r) r - q_v v - chi_l'
 //     v'    = -V (q_r r + q_v v)
@@ -27,7 +27,10 @@
 // linear part).
 //     F = k2 (dV + gamma a),
 //     G = k4 (dpsi + c / L) + k5 (r - r_l + (V / L) dpsi)
-// plus the navigation errors (s1 along, y1 across, du, psi, dr).
+// plus the navigation errors (s1 along, y1 across, du, psi, dr), which
+// also reach the drag feedforward (d_u, d_r of the measured u and r): their
+// columns carry its slope at the box's center, the rest is feedback slack.
+// X, Y below are the slot's offsets from the leader as magnitudes.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -54,18 +57,31 @@ constexpr int kX = zV + 1;
 // (averaged over the period) and what the law's reading of it misses.
 enum N : int { nS1, nY1, nDu, nPsi, nDr, nLc, nLb, kN };
 
-// A bound on |e| inside the keeping law's admissible set (Gatherer::ready):
-// the distance to the slot below handover_ds, and the bearing error, the
-// line of sight's turn plus the follower's course error, below
-// handover_dtheta (and the slot, not its mirror ahead, within 2 handover_ds).
-bool inside_handover(const Eigen::VectorXd& bound, const control::GatheringParams& gp, double* dist_out = nullptr,
-                     double* bearing_out = nullptr) {
+// A bound on |e| inside the keeping law's admissible set (Gatherer::ready,
+// which reads the measured state: the navigation errors are added): the
+// distance to the slot below handover_ds, and the bearing error, the line
+// of sight's turn plus the follower's course error, below handover_dtheta
+// (and the slot, not its mirror ahead, within 2 handover_ds).
+struct Handover {
+  double dist = 0, bearing = 0;
+  bool inside = false;
+};
+Handover handover(const Eigen::VectorXd& bound, const control::GatheringParams& gp, const MeasurementBounds& mb) {
   const control::Slot slot = control::Slot::left();
-  const double dist = std::hypot(bound(zA), bound(zC));
-  const double bearing = dist < slot.distance ? std::asin(dist / slot.distance) + bound(zPs) : kInf;
-  if (dist_out) *dist_out = dist;
-  if (bearing_out) *bearing_out = bearing;
-  return dist < gp.handover_ds && bearing < gp.handover_dtheta;
+  Handover h;
+  h.dist = std::hypot(bound(zA), bound(zC)) + std::hypot(mb.s1, mb.y1);
+  h.bearing = h.dist < slot.distance ? std::asin(h.dist / slot.distance) + bound(zPs) + mb.psi : kInf;
+  h.inside = h.dist < gp.handover_ds && h.bearing < gp.handover_dtheta;
+  return h;
+}
+
+// The least distance from the follower to its leader while its offsets
+// from the slot are within `bound` (the slot is X behind and Y beside the
+// leader), less the navigation error of its own position.
+double leader_distance(const Eigen::VectorXd& bound, const MeasurementBounds& mb) {
+  const control::Slot slot = control::Slot::left();
+  const double X = std::abs(slot.distance * std::cos(slot.bearing)), Y = std::abs(slot.distance * std::sin(slot.bearing));
+  return std::hypot(X - std::min(bound(zA), X), Y - std::min(bound(zC), Y)) - std::hypot(mb.s1, mb.y1);
 }
 
 struct Center {
@@ -107,7 +123,7 @@ SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box,
   m.subsystems = {kX};
   m.lifts = {};
   m.window_lifts = {50, 100, 250, 500, 1000};
-  m.target = [gp](const Eigen::VectorXd& bound) { return inside_handover(bound, gp); };
+  m.target = [gp, mb](const Eigen::VectorXd& bound) { return handover(bound, gp, mb).inside; };
   m.start = Eigen::VectorXd::Zero(kX);
   m.start(zA) = box.gathering_along, m.start(zC) = box.gathering_across;
   // The law's branches stay out: the speed command inside its clamp, the
@@ -116,18 +132,25 @@ SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box,
   m.limits = {{zA, std::min(gp.max_extra_speed, 0.5 * u_l_lo) / gamma - mb.s1}, {zC, Y - 1.0 - mb.y1}};
 
   const double V = box.speed.mid();
+  // The feedforward's slopes in the measured surge and yaw rate at the
+  // center (d_u(u_m) - d_u(u) adds to the force what k2 n_du does).
+  const vehicle::Params& nom = box.nominal;
+  const double eps = 1e-6;
+  const double du_du = (vehicle::d_u(nom, V + eps, 0) - vehicle::d_u(nom, V - eps, 0)) / (2 * eps);
+  const double dr_dr = (vehicle::d_r(nom, V, 0, eps) - vehicle::d_r(nom, V, 0, -eps)) / (2 * eps);
   m.force_row = Eigen::RowVectorXd::Zero(kX);
   m.force_row(zDV) = k2, m.force_row(zA) = k2 * gamma;
   m.force_noise = Eigen::RowVectorXd::Zero(kN);
-  m.force_noise(nDu) = k2, m.force_noise(nS1) = k2 * gamma;
+  m.force_noise(nDu) = k2 + du_du, m.force_noise(nS1) = k2 * gamma;
   m.torque_row = Eigen::RowVectorXd::Zero(kX);
   m.torque_row(zPs) = k4 + k5 * V / L, m.torque_row(zC) = k4 / L, m.torque_row(zRt) = k5;
   m.torque_noise = Eigen::RowVectorXd::Zero(kN);
-  m.torque_noise(nPsi) = k4 + k5 * V / L, m.torque_noise(nY1) = k4 / L, m.torque_noise(nDr) = k5;
+  m.torque_noise(nPsi) = k4 + k5 * V / L, m.torque_noise(nY1) = k4 / L, m.torque_noise(nDr) = k5 + dr_dr;
   m.torque_noise(nLc) = -k5, m.torque_noise(nLb) = k5;
 
   if (!co.usable() || !std::isfinite(leader_du) || !std::isfinite(leader_v) || !std::isfinite(lc_mean) ||
-      box.leader_curvature > 0 || !(u_l_lo > control::Gatherer::kMinSpeed) || !(L > 0) || !(gamma > 0)) {
+      box.leader_curvature > 0 || !(u_l_lo - std::min(gp.max_extra_speed, 0.5 * u_l_lo) > control::Gatherer::kMinSpeed) ||
+      !(L > 0) || !(gamma > 0)) {
     m.params = {co.a_u, co.a_r};
     m.nominal = {co.a_u.mid(), co.a_r.mid()};
     m.step = [](const std::vector<double>&, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
@@ -197,20 +220,36 @@ SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box,
   const double dV_box = deviation(box.speed, V);
   const double leader_slip = leader_v * leader_v / (2 * u_l_lo);
   const double r_l = lc.yaw_rate;
+  // The drag feedforward of the measured state against the linear columns:
+  // d_u's curvature in u over the speed's spread and the error itself;
+  // d_r's slope in u (through v and r) and its slope in r's change with u.
+  const double x_uu = std::abs(nom.X_uu), n_uv = std::abs(nom.N_uv), n_ur = std::abs(nom.N_ur);
+  auto speed_spread = [=](const Eigen::VectorXd& e) {
+    const double slip = e(zV) * e(zV) / (2 * std::max(0.1, u_l_lo - e(zDV)));
+    return dV_box + leader_du + leader_slip + e(zDV) + slip;  // |u - V| (and |U - V|)
+  };
+  auto force_slack = [=](const Eigen::VectorXd&e) {
+    return x_uu * (2 * speed_spread(e) * mb.du + mb.du * mb.du);
+  };
   auto torque_slack = [=](const Eigen::VectorXd& e) {
     const double cm = e(zC) + mb.y1, dm = e(zPs) + mb.psi;
-    const double slip = e(zV) * e(zV) / (2 * std::max(0.1, u_l_lo - e(zDV)));
-    const double U = u_hi + leader_slip + e(zDV) + slip + mb.du;  // the follower's speed as read
-    const double U_gap = dV_box + leader_du + leader_slip + e(zDV) + slip + mb.du;
+    const double U = u_hi + leader_slip + e(zDV) + e(zV) * e(zV) / (2 * std::max(0.1, u_l_lo - e(zDV))) + mb.du;
+    const double U_gap = speed_spread(e) + mb.du;
     const double behind = e(zA) + mb.s1 + X;
     const double x = cm / L;
     const double c_rate = U * std::sin(std::min(dm, M_PI / 2)) + r_l * behind;
     const double los = std::abs(k4) * x * x * x / 3;
     const double fed = std::abs(k5) * (c_rate * cm * cm / (L * L * L) +
                                        (U_gap * dm + U * dm * dm * dm / 6 + r_l * behind) / L);
-    return los + fed;
+    // The law's side-slip from the measured surge: |v| du / u^2 on its course.
+    const double u_lo = std::max(0.1, u_l_lo - e(zDV) - mb.du);
+    const double slip_read = (std::abs(k4) + std::abs(k5) * U / L) * e(zV) * mb.du / (u_lo * u_lo);
+    const double drag = (n_uv * e(zV) + n_ur * (e(zRt) + mb.dr)) * mb.du + n_ur * speed_spread(e) * mb.dr;
+    return los + fed + slip_read + drag;
   };
-  m.feedback_slack = [torque_slack](const Eigen::VectorXd& e) { return Eigen::Vector2d(0.0, torque_slack(e)); };
+  m.feedback_slack = [force_slack, torque_slack](const Eigen::VectorXd& e) {
+    return Eigen::Vector2d(force_slack(e), torque_slack(e));
+  };
 
   const double leader_du_rate = co.a_u.hi * (leader.applied_force_share() * g.saturation.force +
                                              co.dX_uu * u_hi * u_hi +
@@ -221,14 +260,14 @@ SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box,
   const Eigen::RowVectorXd Gr = m.torque_row.cwiseAbs(), Gn = m.torque_noise.cwiseAbs();
   const double max_speed = box.nominal.max_speed;
   const double lc_change = lc.change;
-  m.remainder = [c, co, box, sat, noise, Fr, Fn, Gr, Gn, torque_slack, X, Y, V, u_hi, u_l_lo, dV_box, leader_du,
-                 leader_slip, leader_du_rate, lc_mean, lc_change, gamma, max_speed, h](const Eigen::VectorXd& e) {
+  m.remainder = [c, co, box, sat, noise, Fr, Fn, Gr, Gn, force_slack, torque_slack, X, Y, V, u_hi, u_l_lo, dV_box,
+                 leader_du, leader_slip, leader_du_rate, lc_mean, lc_change, gamma, max_speed, h](const Eigen::VectorXd& e) {
     const Eigen::VectorXd bad = Eigen::VectorXd::Constant(kX, kInf);
-    const double F = std::min(Fr.dot(e) + Fn.dot(noise), sat.force);
+    const double F = std::min(Fr.dot(e) + Fn.dot(noise) + force_slack(e), sat.force);
     const double G = std::min(Gr.dot(e) + Gn.dot(noise) + torque_slack(e), sat.torque);
     // The speed command stays below the top speed, and the law's clamp on the force inactive.
     const double u_top = u_hi + leader_slip + gamma * (e(zA) + noise(nS1));
-    if (u_top > max_speed || F > co.hat_m_u * (max_speed - (u_top + e(zDV))) / h) return bad;
+    if (u_top > max_speed || F > co.hat_m_u * (max_speed - (u_top + e(zDV) + noise(nDu))) / h) return bad;
     Eigen::VectorXd z0(kZ);
     z0 << e, F, G, e(zDV), e(zRt), e(zV), lc_mean;
     const Eigen::VectorXd free_env = c.exp_abs * z0, free_moved = free_env - z0;
@@ -248,9 +287,13 @@ SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box,
       next(zA) = slip_speed + ui_hi * d * d / 2 + lc_now * (env(zC) + Y);
       next(zC) = (dV_box + leader_du + leader_slip + env(zDV) + slip_speed) * d + ui_hi * d * d * d / 6 +
                  lc_now * (env(zA) + X);
+      // The damping acts on u's change, dV's and the leader's speed's
+      // (U_l moves by leader_du_rate h at most); the slack of the drag
+      // feedforward of the measured surge is a force.
       next(zDV) = co.a_u.hi * (co.dX_uu * ui_hi * ui_hi + co.dX_vv * vi * vi) +
                   deviation(product(product(co.a_u, co.x_uu), u2), c.kappa_u) * moved(zDV) +
-                  co.a_u.hi * magnitude(co.x_vv) * 2 * vi * moved(zV) + leader_du_rate;
+                  co.a_u.hi * magnitude(co.x_vv) * 2 * vi * moved(zV) + leader_du_rate +
+                  co.a_u.hi * co.x_uu.hi * 2 * ui_hi * leader_du_rate * h + co.a_u.hi * force_slack(env);
       const double u_dot = co.a_u.hi * F + next(zDV) + c.kappa_u * moved(zDV);
       next(zV) = deviation(product(u, co.q_r), V * c.q_r) * ri + deviation(product(u, co.q_v), V * c.q_v) * vi +
                  co.q_vv.hi * vi * vi;
@@ -268,15 +311,24 @@ SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box,
   return m;
 }
 
-LawCertificate gathering_admission(LawCertificate cert, const control::Gains& g) {
+LawCertificate gathering_admission(LawCertificate cert, const control::Gains& g, const MeasurementBounds& mb) {
   if (!cert.valid) return cert;
-  double dist = 0, bearing = 0;
-  if (!inside_handover(cert.bounds, g.gathering, &dist, &bearing) || cert.admissible_periods < 0) {
+  const Handover in = handover(cert.bounds, g.gathering, mb);
+  // The keep-clear branch stays out: the follower's own leader beyond
+  // keep_clear over the transient (other vehicles are the mission's to keep away).
+  const double nearest = leader_distance(cert.transient.cwiseMax(cert.bounds), mb);
+  if (!in.inside || cert.admissible_periods < 0) {
     cert.valid = false;
     cert.reason = fmt::format(
         "the window set is not inside the keeping law's admissible set (distance to the slot {:.3g} m, bearing error "
-        "{:.3g} rad; handover at {} m, {} rad)",
-        dist, bearing, g.gathering.handover_ds, g.gathering.handover_dtheta);
+        "{:.3g} rad, as the law reads them; handover at {} m, {} rad)",
+        in.dist, in.bearing, g.gathering.handover_ds, g.gathering.handover_dtheta);
+  } else if (!(nearest > g.gathering.keep_clear)) {
+    cert.valid = false;
+    cert.reason = fmt::format(
+        "the follower may come within keep_clear of its leader ({:.3g} m against {} m) inside the transient bound: "
+        "the law then steers away, which the model leaves out",
+        nearest, g.gathering.keep_clear);
   }
   return cert;
 }

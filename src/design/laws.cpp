@@ -49,7 +49,7 @@ LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& 
   LawCertificate out;
   std::string why;
   for (int N : m.window_lifts) {
-    out = gathering_admission(certify_window(m, N, 1), g);
+    out = gathering_admission(certify_window(m, N, 1), g, box.measurement);
     if (out.valid) return out;
     why += fmt::format("{}over {} periods: {}", why.empty() ? "" : "; ", N, out.reason);
   }

@@ -18,8 +18,10 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
 // stated initial offset (the uncertainty file's gathering.along / across).
 SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& leader);
 // The certificate invalid unless its window set lies inside the keeping
-// law's admissible set (the gathering law's handover thresholds).
-LawCertificate gathering_admission(LawCertificate cert, const control::Gains& g);
+// law's admissible set (the gathering law's handover thresholds, as the
+// law reads its state with the errors `mb`), and the follower stays beyond
+// keep_clear of its leader over the transient.
+LawCertificate gathering_admission(LawCertificate cert, const control::Gains& g, const MeasurementBounds& mb);
 LawCertificate certify_gathering(const control::Gains& g, const UncertaintyBox& box, const LawCertificate& leader);
 
 // All four, leader first.

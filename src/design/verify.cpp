@@ -597,7 +597,9 @@ RunResult run_gathering(const control::Gains& g, const UncertaintyBox& box, cons
     xm.psi += adversarial(d, kPsi, mb.psi, control::wrap_angle(xf.psi + std::atan2(xf.v, xf.u) - course_l), alt);
     xm.u += adversarial(d, kDu, mb.du, std::hypot(xf.u, xf.v) - std::hypot(xl.u, xl.v), alt);
     xm.r += adversarial(d, kDr, mb.dr, xf.r, alt);
-    const control::Command c = gatherer.update(xl, xm, std::hypot(xl.u, xl.v));
+    // The leader among the vehicles it keeps clear of, as in a mission.
+    const Vec2 leader_at(xl.x, xl.y);
+    const control::Command c = gatherer.update(xl, xm, std::hypot(xl.u, xl.v), &leader_at, 1);
     ++r.periods;
     r.saturated += c.saturated;
     if (!advance_pair(r, plant, leader_plant, xf, xl, c.input, lc.input, h)) break;

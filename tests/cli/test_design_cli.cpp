@@ -2,6 +2,7 @@
 // passes, a destabilizing gain set is refused with rho(M) >= 1 reported and
 // exit 1, bad input is one message and exit 2.
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <string>
@@ -168,6 +169,20 @@ TEST(DesignCli, VerifyAvoidanceFindsNoErrorAboveItsBound) {
     EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>()) << v["name"];
     EXPECT_GT(v["observed"].get<double>(), 0.0) << v["name"];
   }
+}
+
+// synth --set replaces a value of the start file before the search; an
+// override naming no value of the file is one message naming it, exit 2,
+// and no file written.
+TEST(DesignCli, SynthOverrideOfAnUnknownKeyIsRefused) {
+  const auto out = shoal::test::cli_scratch("override.yaml");
+  std::filesystem::remove(out);
+  const auto r = run_shoal("design synth --uncertainty " + kRoot +
+                           "/models/uncertainty/paper_auv_small.yaml --set gathering.keep_clearance=8 --out " +
+                           out.string() + " --evaluations 10");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("gathering.keep_clearance"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 // Gathering from the edge of its initial set (2 m along, 1 m across the

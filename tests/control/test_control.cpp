@@ -723,7 +723,7 @@ TEST(Gathering, UsesItsOwnLoopGains) {
 // They are required keys: a gains file without one is one error naming it.
 TEST(Gathering, LoopGainsAreRequiredKeys) {
   const std::string file = std::string(SHOAL_SOURCE_DIR) + "/models/gains/hand_tuned.yaml";
-  for (const std::string key : {"speed_feedback", "course_feedback", "rate_feedback"}) {
+  for (const std::string key : {"speed_feedback", "course_feedback", "rate_feedback", "keep_clear"}) {
     std::string text = control::read_text_file(file, "gains");
     const auto at = text.find("\n  " + key + ":");
     ASSERT_NE(at, std::string::npos) << key;

@@ -312,7 +312,7 @@ TEST(Design, SmallBoxCertificatesShrinkWithTheBox) {
     out.push_back(redo(path_following_model(g, b), cert->laws[0]));
     out.push_back(redo(formation_model(g, b, out[0]), cert->laws[1]));
     out.push_back(redo(avoidance_model(g, b, out[0]), cert->laws[2]));
-    out.push_back(gathering_admission(redo(gathering_model(g, b, out[0]), cert->laws[3]), g));
+    out.push_back(gathering_admission(redo(gathering_model(g, b, out[0]), cert->laws[3]), g, b.measurement));
     return out;
   };
   const std::vector<LawCertificate> full = all(box);

@@ -284,8 +284,11 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
 // plant: from offsets and motions inside half the certificate's transient
 // bounds (where the law's approach runs; all of them at once, with signs at
 // random, would saturate the force), one period lands within the remainder
-// of the linear prediction. The leader goes straight on with
-// a speed and course error, on its feedforward.
+// of the linear prediction. The leader goes on with a speed and course
+// error on its feedforward, and every other start turns with the follower's
+// navigation errors at their bounds (the model's noise columns, the
+// leader's course-rate terms among them); the law keeps clear of its leader
+// as in a mission.
 TEST(SwayModel, OnePeriodOfTheGathererLiesWithinTheRemainderOfTheLinearPrediction) {
   const control::Gains g = control::load_gains(kRoot + "/models/gains/small_box.yaml");
   const vehicle::Params nominal = vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml");
@@ -311,12 +314,17 @@ TEST(SwayModel, OnePeriodOfTheGathererLiesWithinTheRemainderOfTheLinearPredictio
     m.step({1 / plant.m_u(), 1 / plant.m_r()}, A, E);
     for (int draw = 0; draw < 100; ++draw) {
       const double V = draw % 3 == 0 ? box.speed.lo : draw % 3 == 1 ? box.speed.hi : box.speed.mid();
+      // Every other draw the leader turns (at 0.9 of the model's bound on
+      // its course rate) and the follower reads its state with errors at
+      // their bounds, of random signs; from small offsets (a hundredth of
+      // the transient bounds), where the remainder is small against them.
+      const bool disturbed = draw % 2 == 1;
       Eigen::VectorXd x0(n);
-      for (Eigen::Index i = 0; i < n; ++i) x0(i) = 0.5 * cert.transient(i) * unit(rng);
+      for (Eigen::Index i = 0; i < n; ++i) x0(i) = (disturbed ? 0.01 : 0.5) * cert.transient(i) * unit(rng);
       const double du_l = leader.bound_from_start("du") * unit(rng), psi_l = leader.bound_from_start("psi") * unit(rng);
       vehicle::State xl;
       xl.x = 300, xl.u = V + du_l, xl.psi = psi_l;
-      // The follower at (a, c) from the slot point in the leader's course frame.
+      if (disturbed) xl.r = 0.9 * m.noise(5) * (unit(rng) < 0 ? -1.0 : 1.0);
       const guidance::Vec2 sp = control::slot_point(xl, slot);
       const double cl = std::cos(psi_l), sl = std::sin(psi_l);
       vehicle::State xf;
@@ -326,29 +334,43 @@ TEST(SwayModel, OnePeriodOfTheGathererLiesWithinTheRemainderOfTheLinearPredictio
       xf.r = x0(4);
       xf.v = x0(5);
       xf.psi = psi_l + x0(3) - control::side_slip(xf.u, xf.v);
+      Eigen::VectorXd noise = Eigen::VectorXd::Zero(E.cols());  // s1 y1 du psi dr, the leader's two
+      vehicle::State xm = xf;
+      if (disturbed) {
+        for (int j = 0; j < 5; ++j) noise(j) = m.noise(j) * (unit(rng) < 0 ? -1.0 : 1.0);
+        xm.x += noise(0) * cl - noise(1) * sl;
+        xm.y += noise(0) * sl + noise(1) * cl;
+        xm.u += noise(2);
+        xm.psi += noise(3);
+        xm.r += noise(4);
+      }
       control::Gatherer gatherer(nominal, g, slot);
-      const control::Command c = gatherer.update(xl, xf, xl.u);
+      const guidance::Vec2 leader_at(xl.x, xl.y);
+      const control::Command c = gatherer.update(xl, xm, xl.u, &leader_at, 1);
       ASSERT_FALSE(c.saturated);
       vehicle::Input leader_in;
-      leader_in.F = vehicle::d_u(nominal, xl.u, 0);
+      leader_in.F = vehicle::d_u(nominal, xl.u, xl.v);
+      leader_in.G = vehicle::d_r(nominal, xl.u, xl.v, xl.r);
+      const double course_l0 = xl.psi + control::side_slip(xl.u, xl.v), r_l0 = xl.r;
       xl = leader_plant.advance(xl, leader_in, h);
       xf = follower_plant.advance(xf, c.input, h);
       const double course_l = xl.psi + control::side_slip(xl.u, xl.v);
+      // The leader's course rate over the period, and what the law's
+      // reading of it (its yaw rate at the sample) misses.
+      noise(5) = control::wrap_angle(course_l - course_l0) / h;
+      noise(6) = noise(5) - r_l0;
+      ASSERT_LE(std::abs(noise(5)), m.noise(5));
+      ASSERT_LE(std::abs(noise(6)), m.noise(6));
       const guidance::Vec2 sp1 = control::slot_point(xl, slot);
       const double c1 = std::cos(course_l), s1 = std::sin(course_l);
       Eigen::VectorXd got(n);
       got << (xf.x - sp1.x()) * c1 + (xf.y - sp1.y()) * s1, -(xf.x - sp1.x()) * s1 + (xf.y - sp1.y()) * c1,
           xf.u - std::hypot(xl.u, xl.v), control::wrap_angle(xf.psi + control::side_slip(xf.u, xf.v) - course_l), xf.r,
           xf.v;
-      // No measurement errors; the leader's course does not turn.
-      const Eigen::VectorXd noise = Eigen::VectorXd::Zero(E.cols());
-      tally.add(m, x0, got, A * x0 + E * noise, corner == 0,
+      tally.add(m, x0, got, A * x0 + E * noise, corner == 0 && !disturbed,
                 "corner " + std::to_string(corner) + " draw " + std::to_string(draw));
     }
   }
-  // Its course errors are larger (tenths of a radian in the approach): the
-  // along-track offset's second-order geometry, U dpsi^2 / 2, is a few
-  // per cent of its motion.
   tally.expect_linear_part_carries_the_motion("gathering", m.states, 0.05);
 }
 
