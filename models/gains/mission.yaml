@@ -100,17 +100,17 @@ certificate:
         v: 0.0031300805661
         beta_step: 0.000790198456496
       force_share: 0.0376647837766
-      torque_share: 0.533783355844
+      torque_share: 0.533783354052
       periods: 1600
       window: true
       transient:
-        s1: 0.0263084486925
-        du: 0.00481897721323
-        y1: 0.0437346586329
-        psi: 0.00612080240528
-        dr: 0.0071302640252
-        v: 0.00619923398438
-        beta_step: 0.00188627765251
+        s1: 0.0263084447806
+        du: 0.0048189764261
+        y1: 0.0437346496279
+        psi: 0.00612080163421
+        dr: 0.00713026279886
+        v: 0.006199232133
+        beta_step: 0.00188627748655
     formation:
       valid: false
       reason: the errors leave the region where the remainder bounds hold

@@ -1,9 +1,9 @@
 # A reduced box, the one the path-following law is certified on
 # (models/gains/mission.yaml): a twentieth of paper_auv.yaml's
 # half-widths (+-0.25 % on mass and inertia, +-1 % on the hydrodynamic
-# derivatives, speed 1.495-1.505 m/s, curvature up to 0.006 1/m, side-slip
-# bounds 0.001 for the laws that assume them), and a tenth of the
-# simulation's measurement-error bounds.
+# derivatives, speed 1.495-1.505 m/s, curvature up to 0.006 1/m), and a
+# tenth of the simulation's measurement-error bounds. Its gathering offset
+# (60 m, 40 m) is beyond where gathering's model holds: refused.
 # On the full example box no law certifies yet (docs/design.md).
 coefficients:
   m: 0.0025

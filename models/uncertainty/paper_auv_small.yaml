@@ -1,9 +1,10 @@
-# A small box, the one avoidance in formation and formation keeping are
-# certified on (models/gains/small_box.yaml, with path following): a
-# two-hundredth of paper_auv.yaml's half-widths (+-0.025 % on mass and
-# inertia, +-0.1 % on the hydrodynamic derivatives, speed 1.4995-1.5005
-# m/s, curvature up to 0.0006 1/m) and a hundredth of the simulation's
-# measurement-error bounds. The side-slip bounds are gathering's only.
+# A small box, the one all four laws are certified on
+# (models/gains/small_box.yaml): a two-hundredth of paper_auv.yaml's
+# half-widths (+-0.025 % on mass and inertia, +-0.1 % on the hydrodynamic
+# derivatives, speed 1.4995-1.5005 m/s, curvature up to 0.0006 1/m) and a
+# hundredth of the simulation's measurement-error bounds. Gathering's
+# initial offset is 2 m along and 1 m across its slot (outside the 1.5 m
+# handover set; 3 m along no longer certifies, docs/design.md).
 coefficients:
   m: 0.00025
   Iz: 0.00025
@@ -29,7 +30,7 @@ measurement:             # a hundredth of the simulation's bounds (docs/control.
   dr: 2e-05
   distance: 0.0002
   bearing: 3e-05
-gathering:               # initial offset from the slot, m
+gathering:               # initial offset from the slot, m (the follower on the leader's course, at its speed)
   along: 2
   across: 1
 avoidance_geometry: [0.3, 0.8]   # -d(s)/d(u_f - u_l): cos of the line of sight to the leader (0.51 at the slot)

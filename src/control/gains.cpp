@@ -1,5 +1,6 @@
 #include "control/gains.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -18,24 +19,33 @@ Gains load_gains(const std::string& path) {
 Gains load_gains_with(const std::string& path, const std::vector<std::string>& overrides) {
   if (overrides.empty()) return load_gains(path);
   YAML::Node root = load_yaml_text(read_text_file(path, "gains file"), path);
+  std::string applied;
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
-    const std::string where = o.substr(0, eq);
+    const std::string where = o.substr(0, std::min(eq, o.size()));
     const auto dot = where.find('.');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == o.size() || where.find('.', dot + 1) != std::string::npos)
-      throw InputError(path, 0, fmt::format("override '{}' must read section.key=value or key=value", o));
+    const bool shaped = eq != std::string::npos && eq + 1 < o.size() && !where.empty() && dot != 0 &&
+                        (dot == std::string::npos || (dot + 1 < where.size() && where.find('.', dot + 1) == std::string::npos));
+    if (!shaped) throw InputError(path, 0, fmt::format("override '{}' must read section.key=value or key=value", o));
     const std::string section = dot == std::string::npos ? "" : where.substr(0, dot);
     const std::string key = dot == std::string::npos ? where : where.substr(dot + 1);
     YAML::Node parent = section.empty() ? root : root[section];
-    if (!parent || !parent.IsMap() || !parent[key] || !parent[key].IsScalar())
+    if (!parent || !parent.IsMap() || !parent[key])
       throw InputError(path, 0, fmt::format("override '{}': the file has no value '{}' to replace", o, where));
+    if (!parent[key].IsScalar())
+      throw InputError(path, 0, fmt::format("override '{}': '{}' is a list or a map, not one value", o, where));
     parent[key] = o.substr(eq + 1);
+    applied += " " + o;
   }
   YAML::Emitter out;
   out << root;
-  std::string source = path + " with";
-  for (const std::string& o : overrides) source += " " + o;
-  return parse_gains(out.c_str(), source);
+  // The values are checked as the file's are; a problem names the key and
+  // the overrides (the line would be of the rewritten text, not the file).
+  try {
+    return parse_gains(out.c_str(), path);
+  } catch (const InputError& e) {
+    throw InputError(path, 0, fmt::format("with --set{}: {}", applied, e.problem()));
+  }
 }
 
 Gains parse_gains(const std::string& text, const std::string& path) {

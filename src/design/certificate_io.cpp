@@ -246,8 +246,13 @@ LawCertificate read_law(control::KeyReader r, Law law) {
     c.force_sector = sector[0], c.torque_sector = sector[1];
   }
   c.window = r.has("window") && r.flag("window");
-  if (law == Law::gathering || c.window) c.periods = static_cast<int>(r.number("periods", 0, 1e9));
-  if (law == Law::gathering) c.admissible_periods = static_cast<int>(r.number("admissible_periods", -1, 1e9));
+  auto whole = [&](const char* key, double lo) {
+    const double v = r.number(key, lo, 1e9);
+    if (v != std::floor(v)) r.fail(r.node()[key], fmt::format("'{}' must be a whole number", r.path_of(key)));
+    return static_cast<int>(v);
+  };
+  if (law == Law::gathering || c.window) c.periods = whole("periods", 0);
+  if (law == Law::gathering) c.admissible_periods = whole("admissible_periods", -1);
   if (c.window) {
     control::KeyReader t = r.child("transient");
     c.transient = Eigen::VectorXd::Zero(n);
@@ -351,7 +356,9 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
       case Law::formation: r.recomputed = redo(formation_model(g, box, pf), s); break;
       case Law::avoidance: r.recomputed = redo(avoidance_model(g, box, pf), s); break;
       case Law::gathering:
-        // A stored window certificate is redone with its lift; anything else is certified afresh.
+        // A stored window certificate is redone with its lift; anything else
+        // (a refusal) is certified afresh, and a valid one must then match it
+        // in form (below).
         r.recomputed = s.window ? gathering_admission(redo(gathering_model(g, box, pf), s), g, box.measurement)
                                 : certify_gathering(g, box, pf);
         break;
@@ -369,6 +376,9 @@ std::vector<CheckResult> check_certificates(const control::Gains& g, const Uncer
       r.why = c.reason;
     } else if (!s.valid) {
       r.why = "the stored certificate says it is not valid";
+    } else if (s.window != c.window) {
+      r.why = fmt::format("the stored certificate is {}a window certificate, the recomputed one is {}",
+                          s.window ? "" : "not ", c.window ? "one" : "not");
     } else if (c.force_sector != s.force_sector || c.torque_sector != s.torque_sector) {
       r.why = fmt::format("the recomputed certificate needs a sector bound of {} / {}, stored {} / {}", c.force_sector,
                           c.torque_sector, s.force_sector, s.torque_sector);

@@ -112,7 +112,8 @@ inline LeaderCourseRate leader_course_rate(const Coefficients& co, double u, dou
   // model's q against the true ones in dr itself.
   out.yaw_rate = r;
   out.change = (1 + co.q_r.hi) * r_dot + co.q_v.hi * v_dot;
-  out.sample = dr + deviation(co.q_r, co.hat_q_r) * r + deviation(co.q_v, co.hat_q_v) * v;
+  const double q_gap = deviation(co.q_r, co.hat_q_r) * r + deviation(co.q_v, co.hat_q_v) * v;
+  out.sample = dr + q_gap;
   return out;
 }
 // A bound on the leader's course rate over a period: it moves by at most

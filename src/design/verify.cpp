@@ -185,7 +185,10 @@ struct RunResult {
   std::array<double, kMaxVariables> max{};  // largest |e| in steady state, report order
   std::array<double, kMaxVariables> from_start{};  // largest |e| over the whole run (window certificates)
   std::uint64_t periods = 0, saturated = 0;
-  long reach = -1;    // gathering: periods to the admissible set, -1 not reached
+  // Gathering: the periods after which every sample of the run was inside
+  // the admissible set (one past the last sample outside it); -1 when the
+  // last sample itself was outside.
+  long reach = -1;
   long horizon = 0;   // gathering: the periods it was given
   // A state that is no longer finite: the run diverged, every error is
   // infinite and the run stops there.
@@ -569,13 +572,15 @@ RunResult run_gathering(const control::Gains& g, const UncertaintyBox& box, cons
   // the follower (position along / across the leader's course by s1 / y1,
   // course psi, surge du, yaw rate dr). Hiding uses the true offsets from
   // the slot, the course error, the speed difference and the yaw rate.
-  // The count stops at the first sample whose true state passes ready()'s
-  // test; the run goes on to its end, the certificate's states (a, c, dV,
-  // dpsi, r, v of gathering_model) recorded at every sample.
+  // Every sample's true state is tested with ready()'s test: the run's
+  // count is the periods after which all its samples passed it (what the
+  // certificate's admissible_periods claims); the certificate's states (a,
+  // c, dV, dpsi, r, v of gathering_model) are recorded at every sample.
   RunResult r;
   r.horizon = static_cast<long>(periods);
+  long last_outside = -1;
   for (std::uint64_t k = 0; k < periods; ++k) {
-    if (r.reach < 0 && admissible(xl, xf, slot, g.gathering)) r.reach = static_cast<long>(k);
+    if (!admissible(xl, xf, slot, g.gathering)) last_outside = static_cast<long>(k);
     const control::Command lc = leader_law.update(xl, leader_errors(leader_noise, mb));
     const double course_l = xl.psi + std::atan2(xl.v, xl.u);
     const double cl = std::cos(course_l), sl = std::sin(course_l);
@@ -604,6 +609,8 @@ RunResult run_gathering(const control::Gains& g, const UncertaintyBox& box, cons
     r.saturated += c.saturated;
     if (!advance_pair(r, plant, leader_plant, xf, xl, c.input, lc.input, h)) break;
   }
+  const bool ends_inside = !r.blew_up && r.periods == periods && last_outside < static_cast<long>(periods) - 1;
+  r.reach = ends_inside ? last_outside + 1 : -1;
   return r;
 }
 
@@ -686,9 +693,9 @@ VerifyReport verify(Law law, const control::Gains& gains, const UncertaintyBox& 
     saturated += r.saturated;
     rep.diverged += r.blew_up;
     if (law == Law::gathering) {
-      // Not arriving within the horizon (at least cert.periods + 1), or
-      // diverging, counts as needing one period more than the horizon:
-      // above the certificate.
+      // Not staying inside by the end of the horizon (at least
+      // admissible_periods + 1), or diverging, counts as needing one period
+      // more than the horizon: above the certificate.
       const long needed = r.reach >= 0 ? r.reach : r.horizon + 1;
       rep.unreached += r.reach < 0;
       rep.max_periods = std::max(rep.max_periods, static_cast<int>(needed));

@@ -68,9 +68,9 @@ struct VerifyReport {
   double saturated_share = 0;  // share of the law's periods with a saturated feedback term, all runs
   int exceedances = 0;         // (run, variable) pairs above the bound
   int diverged = 0;            // runs whose state stopped being finite (all their errors count as infinite)
-  // Gathering: the most periods any run needed to reach the keeping law's
-  // admissible set, and the runs that did not reach it within their horizon
-  // (each counted as an exceedance).
+  // Gathering: the most periods after which a run stayed inside the keeping
+  // law's admissible set, and the runs that were not inside at the end of
+  // their horizon (each counted as an exceedance).
   int max_periods = 0;
   int unreached = 0;
   bool passed() const { return exceedances == 0; }

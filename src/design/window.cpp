@@ -110,9 +110,15 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
   std::vector<Eigen::VectorXd> starts;
   if (model.start.size() == n) {
     starts.push_back(model.start);
+  } else if (model.start.size() > 0) {
+    return fail(fmt::format("the model's start set has {} entries for {} states", model.start.size(), n));
   } else {
     for (double alpha : {1.0, 0.5, 0.25, 0.125, 0.0}) starts.push_back(alpha * x);
   }
+  // The target as the law's variables see it (its output slack added).
+  auto in_target = [&](const Eigen::VectorXd& b) {
+    return model.target && model.target(model.output_slack ? Eigen::VectorXd(b + model.output_slack(b)) : b);
+  };
   Eigen::VectorXd start, transient;
   int periods = 0, target_periods = -1;
   double force = 0, torque = 0;
@@ -136,14 +142,21 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
       X = next;
     }
     if (!good || !closed) continue;
-    // A point just above the fixed point that the map takes into itself.
-    // A uniform margin need not do: the start set pins some entries, and
-    // others grow with them faster than with themselves. So the margin is
-    // d = (I - J)^-1 eps (X + tiny), J the map's Jacobian at X by finite
+    // A point just above the fixed point that the map takes into itself:
+    // first X (1 + 1e-6); where the start set pins some entries and others
+    // grow with them faster than with themselves, that fails, and the margin
+    // is d = (I - J)^-1 eps (X + tiny), J the map's Jacobian at X by finite
     // differences (J >= 0 and rho(J) < 1 where the iteration converged, so
-    // d >= 0 and J d < d to first order); the point is then checked.
+    // d >= 0 and J d < d to first order). Either point is checked.
     bool invariant = false;
-    {
+    auto try_above = [&](const Eigen::VectorXd& above) {
+      bool fine = true;
+      if (!above.allFinite() || !((block0(above, &fine).array() <= above.array()).all() && fine)) return false;
+      X = above;
+      return true;
+    };
+    invariant = try_above(X * (1 + 1e-6) + Eigen::VectorXd::Constant(n, 1e-15));
+    if (!invariant) {
       bool fine = true;
       const Eigen::VectorXd at = block0(X, &fine);
       Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
@@ -155,15 +168,9 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
       }
       const auto solve = (Eigen::MatrixXd::Identity(n, n) - J).partialPivLu();
       for (double margin : {1e-6, 1e-4, 1e-3, 1e-2}) {
-        if (!fine) break;
+        if (!fine || invariant) break;
         const Eigen::VectorXd d = solve.solve(margin * (X + Eigen::VectorXd::Constant(n, 1e-12))).cwiseMax(0.0);
-        const Eigen::VectorXd above = X + d + Eigen::VectorXd::Constant(n, 1e-15);
-        bool ok_above = true;
-        if (d.allFinite() && (block0(above, &ok_above).array() <= above.array()).all() && ok_above) {
-          X = above;
-          invariant = true;
-          break;
-        }
+        invariant = try_above(X + d + Eigen::VectorXd::Constant(n, 1e-15));
       }
     }
     if (!good || !invariant) continue;
@@ -174,8 +181,10 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
     double g = feedback(model, p, model.torque_row, model.torque_noise, s, disturbance(X, &good), 0, N);
     bool reached = (Y.array() <= x.array()).all();
     // Two blocks in a row inside the target keep every later one there
-    // (each block is bounded by the larger of the two before it).
-    int in_target = model.target && model.target(X) ? N : -1;
+    // while the blocks are followed (each is bounded by the larger of the
+    // two before it); after the window set is reached only x bounds the
+    // samples, so the entry counts only if x is inside the target too.
+    int target_entry = in_target(X) ? N : -1;
     while (good && !reached && m < 1000) {
       const Eigen::VectorXd Z = Y.cwiseMax(Y_prev);
       const Eigen::VectorXd d = disturbance(Z, &good);
@@ -186,13 +195,13 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
       Y_prev = Y;
       Y = next;
       ++m;
-      if (in_target < 0 && model.target && model.target(Y) && model.target(Y_prev)) in_target = N + m * N;
+      if (target_entry < 0 && in_target(Y) && in_target(Y_prev)) target_entry = N + m * N;
       reached = (Y.array() <= x.array()).all() && (Y_prev.array() <= x.array()).all();
     }
     if (!good || !reached) continue;
     // Every sample: within X until the window holds, within x after.
     start = s, transient = X.cwiseMax(x), periods = N + m * N, force = f, torque = g;
-    target_periods = model.target && model.target(x) && in_target < 0 ? periods : in_target;
+    target_periods = in_target(x) ? (target_entry >= 0 ? target_entry : periods) : -1;
     break;
   }
   if (start.size() == 0) return fail("no start set from which the window set is reached");

@@ -171,6 +171,26 @@ TEST(DesignCli, VerifyAvoidanceFindsNoErrorAboveItsBound) {
   }
 }
 
+// A gathering certificate edited into a plain one (its bounds would then
+// hold from t = 0, from the stated start) is refused: the recomputation is a
+// window certificate, and the forms must match.
+TEST(DesignCli, GatheringCertificateEditedOutOfItsWindowFormIsRefused) {
+  std::ifstream in(kSmallBox);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string edited = std::regex_replace(
+      text, std::regex(R"((\n      admissible_periods: [0-9]+\n)      window: true\n      transient:\n(?:        .*\n)+)"),
+      "$1      window: false\n");
+  ASSERT_NE(edited, text);
+  const auto path = shoal::test::cli_scratch("gathering_not_window.yaml");
+  std::ofstream(path) << edited;
+  const auto r = run_shoal("design check " + path.string() + " --vehicle " + kRoot +
+                           "/models/vehicles/paper_auv.yaml --uncertainty " + kRoot +
+                           "/models/uncertainty/paper_auv_small.yaml");
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("FAIL gathering"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not a window certificate"), std::string::npos) << r.out;
+}
+
 // synth --set replaces a value of the start file before the search; an
 // override naming no value of the file is one message naming it, exit 2,
 // and no file written.

@@ -720,6 +720,41 @@ TEST(Gathering, UsesItsOwnLoopGains) {
   EXPECT_NE(command(other_own).F, base.F);
 }
 
+// The rate feedforward: a follower flying its line of sight, turning with
+// it at the command's own rate, needs no feedback torque; without the
+// turn it is asked for one (k5 times the rate). Near another vehicle the
+// command is no longer the line of sight and nothing is fed forward.
+TEST(Gathering, FeedsTheLineOfSightsTurnRateForward) {
+  Fixture f;
+  const control::Gains& g = f.gains;
+  const double L = g.gathering.lookahead, U = 1.5;
+  vehicle::State leader;
+  leader.x = 100, leader.u = U;
+  const control::Slot slot = control::Slot::left();
+  const guidance::Vec2 sp = control::slot_point(leader, slot);
+  // 3 m beyond the slot's line (across, to the left of the leader's track),
+  // on the commanded course, at the slot's speed.
+  const double across = 3.0;
+  vehicle::State x;
+  x.x = sp.x(), x.y = sp.y() + across, x.u = U;
+  x.psi = std::atan2(-across, L);
+  // c' = U sin(course); the line of sight turns at -L c' / (L^2 + c^2).
+  const double rate = -L * U * std::sin(x.psi) / (L * L + across * across);
+  ASSERT_GT(std::abs(rate), 0.01);
+  auto torque = [&](double r, const guidance::Vec2* others, int n) {
+    control::Gatherer gatherer(f.params, g, slot);
+    vehicle::State y = x;
+    y.r = r;
+    return gatherer.update(leader, y, U, others, n).feedback_torque;
+  };
+  EXPECT_NEAR(torque(rate, nullptr, 0), 0.0, 1e-9);
+  EXPECT_NEAR(torque(0.0, nullptr, 0), -g.gathering.rate_feedback * rate, 1e-9);
+  // A vehicle 5 m off: the repulsion bends the command; the rate term is k5 r alone.
+  const guidance::Vec2 near(x.x - 5.0, x.y);
+  const double with_rate = torque(rate, &near, 1), without = torque(0.0, &near, 1);
+  EXPECT_NEAR(with_rate - without, g.gathering.rate_feedback * rate, 1e-9);
+}
+
 // They are required keys: a gains file without one is one error naming it.
 TEST(Gathering, LoopGainsAreRequiredKeys) {
   const std::string file = std::string(SHOAL_SOURCE_DIR) + "/models/gains/hand_tuned.yaml";
@@ -733,6 +768,26 @@ TEST(Gathering, LoopGainsAreRequiredKeys) {
       ADD_FAILURE() << "expected an error for " << key;
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("gathering." + key), std::string::npos) << e.what();
+    }
+  }
+}
+
+// synth's --set: a value of the file replaced before it is read and
+// checked like the file's own; a list, an unknown key or a malformed
+// override is refused, naming it.
+TEST(Gains, OverridesReplaceAValueOfTheFile) {
+  const std::string file = std::string(SHOAL_SOURCE_DIR) + "/models/gains/hand_tuned.yaml";
+  const control::Gains g = control::load_gains_with(file, {"gathering.keep_clear=8", "h=0.2"});
+  EXPECT_EQ(g.gathering.keep_clear, 8.0);
+  EXPECT_EQ(g.gathering.lookahead, control::load_gains(file).gathering.lookahead);
+  for (const std::string bad : {"formation.a_s=1", "gathering.nope=1", "gathering.keep_clear", "=3", ".h=1",
+                                "a.b.c=1", "gathering.keep_clear=x: 1", "gathering.keep_clear=-1"}) {
+    try {
+      control::load_gains_with(file, {bad});
+      ADD_FAILURE() << "expected an error for " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(bad.substr(0, bad.find('='))), std::string::npos) << e.what();
+      EXPECT_EQ(e.line(), 0) << e.what();
     }
   }
 }

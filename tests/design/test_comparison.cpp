@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <unsupported/Eigen/MatrixFunctions>
@@ -40,6 +41,43 @@ TEST(Comparison, ScalarBoundIsTheExactWorstCase) {
   // The worst sequence (a = 0.7, n = +1 forever) converges to 1 / 0.3.
   EXPECT_NEAR(c.bounds(0), 1 / 0.3, 1e-5);
   EXPECT_GE(c.bounds(0), 1 / 0.3);
+}
+
+// A window certificate from a stated start set reports when its blocks
+// enter a target set and stay there: never before the exact worst case
+// does (e+ = 0.9 e + 1 from e = 100 stays below 12 from sample 37 on), not
+// long after it, and not at all for a target that excludes its window set.
+TEST(Comparison, WindowEntryIntoATargetSetIsBoundedByTheWorstCase) {
+  SampledModel m = scalar(0.9, 0.9);
+  m.start = Eigen::VectorXd::Constant(1, 100.0);
+  const int N = 10;
+  auto entry = [&](double level) {
+    m.target = [level](const Eigen::VectorXd& b) { return b(0) < level; };
+    const LawCertificate c = certify_window(m, N, 1);
+    EXPECT_TRUE(c.valid) << c.reason;
+    EXPECT_GE(c.bounds(0), 10.0);  // 1 / (1 - 0.9), and 0.1 % above it (window.cpp)
+    EXPECT_LE(c.bounds(0), 10.011);
+    EXPECT_GE(c.transient(0), 100.0);
+    return c;
+  };
+  // The worst sequence: e_k = 0.9^k 100 + (1 - 0.9^k) 10.
+  int exact = 0;
+  for (int k = 0; k < 1000; ++k)
+    if (std::pow(0.9, k) * 100 + (1 - std::pow(0.9, k)) * 10 >= 12) exact = k + 1;
+  ASSERT_EQ(exact, 37);
+  const LawCertificate inside = entry(12.0);
+  EXPECT_GE(inside.admissible_periods, exact);
+  EXPECT_LE(inside.admissible_periods, exact + 3 * N);
+  EXPECT_LE(inside.admissible_periods, inside.periods);
+  EXPECT_EQ(entry(9.0).admissible_periods, -1);   // the window set (10) is not inside
+  EXPECT_EQ(entry(1e3).admissible_periods, N);    // the first block already is
+  m.target = nullptr;
+  EXPECT_EQ(certify_window(m, N, 1).admissible_periods, -1);
+  // A start set of the wrong size is refused, not replaced.
+  m.start = Eigen::VectorXd::Constant(2, 1.0);
+  const LawCertificate wrong = certify_window(m, N, 1);
+  EXPECT_FALSE(wrong.valid);
+  EXPECT_NE(wrong.reason.find("start set"), std::string::npos) << wrong.reason;
 }
 
 TEST(Comparison, UnstableVertexIsRejected) {
