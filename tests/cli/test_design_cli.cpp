@@ -98,6 +98,20 @@ TEST(DesignCli, VerifyPathFollowingHoldsFromTheEdgeOfTheSet) {
 // models/uncertainty/paper_auv_small.yaml): all four laws are certified there.
 const std::string kSmallBox = kRoot + "/models/gains/small_box.yaml";
 
+std::string small_box_text() {
+  std::ifstream in(kSmallBox);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// `design check` of an edited copy of the small box's gains file, against
+// the vehicle and box it was written for.
+shoal::test::Outcome check_edited_small_box(const std::string& edited, const std::string& name) {
+  const auto path = shoal::test::cli_scratch(name);
+  std::ofstream(path) << edited;
+  return run_shoal("design check " + path.string() + " --vehicle " + kRoot + "/models/vehicles/paper_auv.yaml --uncertainty " +
+                   kRoot + "/models/uncertainty/paper_auv_small.yaml");
+}
+
 TEST(DesignCli, SmallBoxCertificatesRecheck) {
   const auto r = run_shoal("design check " + kSmallBox + " --json");
   EXPECT_EQ(r.code, 0) << r.out << r.err;
@@ -122,8 +136,7 @@ TEST(DesignCli, SmallBoxCertificatesRecheck) {
 // certificate cut into pieces of that gain (a union that holds only while
 // the gain stays in one piece) is refused, however the file is edited.
 TEST(DesignCli, SectorBoundCertificateCutIntoGainPiecesIsRefused) {
-  std::ifstream in(kSmallBox);
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string text = small_box_text();
   std::string edited = std::regex_replace(text, std::regex(R"((\n    formation:\n(?:      .*\n)*?)      subdivisions: 1\n      cuts: \[1, 1\])"),
                                           "$1      subdivisions: 4\n      cuts: [4, 4]");
   ASSERT_NE(edited, text);
@@ -131,11 +144,7 @@ TEST(DesignCli, SectorBoundCertificateCutIntoGainPiecesIsRefused) {
   edited = std::regex_replace(edited, std::regex(R"((\n    formation:\n(?:      .*\n|        .*\n)*?      torque_share: [0-9.e-]+\n))"),
                               "$1      sector: [1.01, 1.01]\n");
   ASSERT_NE(edited, before);
-  const auto path = shoal::test::cli_scratch("sector_cut.yaml");
-  std::ofstream(path) << edited;
-  const auto r = run_shoal("design check " + path.string() + " --vehicle " + kRoot +
-                           "/models/vehicles/paper_auv.yaml --uncertainty " + kRoot +
-                           "/models/uncertainty/paper_auv_small.yaml");
+  const auto r = check_edited_small_box(edited, "sector_cut.yaml");
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.out.find("FAIL formation"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("the stored cuts are not the model's"), std::string::npos) << r.out;
@@ -175,17 +184,12 @@ TEST(DesignCli, VerifyAvoidanceFindsNoErrorAboveItsBound) {
 // hold from t = 0, from the stated start) is refused: the recomputation is a
 // window certificate, and the forms must match.
 TEST(DesignCli, GatheringCertificateEditedOutOfItsWindowFormIsRefused) {
-  std::ifstream in(kSmallBox);
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string text = small_box_text();
   const std::string edited = std::regex_replace(
       text, std::regex(R"((\n      admissible_periods: [0-9]+\n)      window: true\n      transient:\n(?:        .*\n)+)"),
       "$1      window: false\n");
   ASSERT_NE(edited, text);
-  const auto path = shoal::test::cli_scratch("gathering_not_window.yaml");
-  std::ofstream(path) << edited;
-  const auto r = run_shoal("design check " + path.string() + " --vehicle " + kRoot +
-                           "/models/vehicles/paper_auv.yaml --uncertainty " + kRoot +
-                           "/models/uncertainty/paper_auv_small.yaml");
+  const auto r = check_edited_small_box(edited, "gathering_not_window.yaml");
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("FAIL gathering"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("not a window certificate"), std::string::npos) << r.out;
