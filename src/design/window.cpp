@@ -143,11 +143,14 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
     }
     if (!good || !closed) continue;
     // A point just above the fixed point that the map takes into itself:
-    // first X (1 + 1e-6); where the start set pins some entries and others
-    // grow with them faster than with themselves, that fails, and the margin
-    // is d = (I - J)^-1 eps (X + tiny), J the map's Jacobian at X by finite
-    // differences (J >= 0 and rho(J) < 1 where the iteration converged, so
-    // d >= 0 and J d < d to first order). Either point is checked.
+    // first X (1 + 1e-6). Where a stated start set pins some entries and
+    // others grow with them faster than with themselves, that fails, and
+    // the margin is d = (I - J)^-1 eps (X + tiny), J the map's Jacobian at X
+    // by finite differences (J >= 0 and rho(J) < 1 where the iteration
+    // converged, so d >= 0 and J d < d to first order). Either point is
+    // checked. (Only for a stated start set: for the fractions of x it
+    // would admit larger starts than before and move the searches of
+    // `synth`, and those laws do not need it.)
     bool invariant = false;
     auto try_above = [&](const Eigen::VectorXd& above) {
       bool fine = true;
@@ -156,7 +159,7 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
       return true;
     };
     invariant = try_above(X * (1 + 1e-6) + Eigen::VectorXd::Constant(n, 1e-15));
-    if (!invariant) {
+    if (!invariant && model.start.size() > 0) {
       bool fine = true;
       const Eigen::VectorXd at = block0(X, &fine);
       Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
