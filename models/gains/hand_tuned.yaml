@@ -17,6 +17,7 @@ path_following:
   k4: -677
   k5: -2707
   k6: 150              # avoidance in formation: surge term on the distance error (N/m)
+  pace_gain: 0.05      # avoidance in formation: its target's extra speed per metre of distance error (1/s)
   # nested saturations for large errors (outside the designed small-error region):
   s1_limit: 5          # m: at most -k1 s1_limit / k2 = 0.75 m/s asked above u_d
   y1_limit: 10         # m: approach angle at most about k3 y1_limit / k4 = 0.56 rad
@@ -39,7 +40,7 @@ formation:
   b_s: 0.7
   b_theta: 0.5
 gathering:
-  speed_gain: 0.05     # extra speed per metre behind the slot (gathering, avoidance in formation), 1/s
+  speed_gain: 0.05     # extra speed per metre behind the slot, 1/s (avoidance in formation has pace_gain)
   max_extra_speed: 0.8 # m/s above the leader
   handover_ds: 1.5     # m
   handover_dtheta: 0.15  # rad

@@ -15,6 +15,7 @@ path_following:
   k4: -6573.56762875
   k5: -9236.98651198
   k6: 150
+  pace_gain: 0.05
   s1_limit: 5
   y1_limit: 10
   ds_limit: 2

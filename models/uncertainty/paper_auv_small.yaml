@@ -3,9 +3,9 @@
 # half-widths (+-0.025 % on mass and inertia, +-0.1 % on the hydrodynamic
 # derivatives, speed 1.4995-1.5005 m/s, curvature up to 0.0006 1/m) and a
 # hundredth of the simulation's measurement-error bounds. Gathering's
-# initial offset is 3 m along and 4 m across its slot (outside the 1.5 m
-# handover set; with small_box.yaml's gathering gains 4 m along saturates
-# the speed loop, docs/design.md).
+# initial offset is 12 m along and 4 m across its slot (outside the 1.5 m
+# handover set; with small_box.yaml's gathering gains 16 m along or 6 m
+# across no longer certify, docs/design.md).
 coefficients:
   m: 0.00025
   Iz: 0.00025
@@ -32,6 +32,6 @@ measurement:             # a hundredth of the simulation's bounds (docs/control.
   distance: 0.0002
   bearing: 3e-05
 gathering:               # initial offset from the slot, m (the follower on the leader's course, at its speed)
-  along: 3
+  along: 12
   across: 4
 avoidance_geometry: [0.3, 0.8]   # -d(s)/d(u_f - u_l): cos of the line of sight to the leader (0.51 at the slot)

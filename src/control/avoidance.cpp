@@ -29,6 +29,7 @@ FormationAvoider::FormationAvoider(const vehicle::Params& follower, const Gains&
     : law_(follower, gains, detour, s0),
       k6_(gains.path_following.k6),
       ds_limit_(gains.path_following.ds_limit),
+      pace_gain_(gains.path_following.pace_gain),
       g_(gains.gathering),
       s_star_(slot_distance),
       max_speed_(follower.max_speed) {
@@ -62,7 +63,7 @@ Command FormationAvoider::update(const vehicle::State& leader, const vehicle::St
   const double cos_phi = std::cos(law_.path()->heading(law_.target_s()) - lane);
   const double pace = std::max(0.0, progress) / std::max(cos_phi, 0.5);
   law_.set_nominal_speed(std::min(
-      std::clamp(pace + g_.speed_gain * ds, 0.5 * leader_speed, leader_speed + g_.max_extra_speed), max_speed_));
+      std::clamp(pace + pace_gain_ * ds, 0.5 * leader_speed, leader_speed + g_.max_extra_speed), max_speed_));
   return law_.update(follower, error, k6_ * sat(ds, ds_limit_));
 }
 

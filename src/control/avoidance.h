@@ -42,7 +42,7 @@ class FormationAvoider {
 
  private:
   PathFollower law_;
-  double k6_, ds_limit_;
+  double k6_, ds_limit_, pace_gain_;
   GatheringParams g_;
   double s_star_;
   double max_speed_;

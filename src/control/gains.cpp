@@ -72,6 +72,7 @@ Gains parse_gains(const std::string& text, const std::string& path) {
     k.k4 = p.number("k4");
     k.k5 = p.number("k5");
     k.k6 = p.number("k6");
+    k.pace_gain = p.number("pace_gain", 0, 10);
     k.s1_limit = p.number("s1_limit", 1e-3, 1e9);
     k.y1_limit = p.number("y1_limit", 1e-3, 1e9);
     k.ds_limit = p.number("ds_limit", 1e-3, 1e9);

@@ -19,6 +19,9 @@ struct Saturation {
 struct PathFollowingGains {
   double k1 = 0, k2 = 0, k3 = 0, k4 = 0, k5 = 0;
   double k6 = 0;  // avoidance in formation: + k6 ds in the surge feedback
+  // Avoidance in formation: its target is paced at the leader's progress +
+  // pace_gain ds (1/s; gathering's speed_gain is its own).
+  double pace_gain = 0.05;
   // Nested saturations of the position errors, outside the small-error region
   // where eq. (4) is designed: k1 sat(s1, s1_limit) bounds the speed the law
   // asks for when far behind the target, k3 sat(y1, y1_limit) the approach

@@ -45,7 +45,7 @@ void emit_gains(YAML::Emitter& out, const control::Gains& g) {
   const auto& p = g.path_following;
   out << YAML::Key << "path_following" << YAML::Value << YAML::BeginMap;
   for (const auto& [k, v] : {std::pair{"k1", p.k1}, {"k2", p.k2}, {"k3", p.k3}, {"k4", p.k4}, {"k5", p.k5},
-                             {"k6", p.k6}, {"s1_limit", p.s1_limit}, {"y1_limit", p.y1_limit},
+                             {"k6", p.k6}, {"pace_gain", p.pace_gain}, {"s1_limit", p.s1_limit}, {"y1_limit", p.y1_limit},
                              {"ds_limit", p.ds_limit}})
     out << YAML::Key << k << YAML::Value << v;
   out << YAML::EndMap;

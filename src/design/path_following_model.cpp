@@ -482,7 +482,7 @@ SampledModel avoidance_model(const control::Gains& g, const UncertaintyBox& box,
   straight.curvature = 0;
   Variant var;
   var.distance = true;
-  var.gamma = g.gathering.speed_gain;
+  var.gamma = g.path_following.pace_gain;
   var.k6 = g.path_following.k6;
   LeaderTerms lt;
   if (leader.valid) {

@@ -814,7 +814,7 @@ std::vector<std::string> differences(const Scenario& a, const Scenario& b) {
                       g.saturation.force == h.saturation.force && g.saturation.torque == h.saturation.torque &&
                       pf.k1 == qf.k1 && pf.k2 == qf.k2 && pf.k3 == qf.k3 && pf.k4 == qf.k4 && pf.k5 == qf.k5 &&
                       pf.k6 == qf.k6 && pf.s1_limit == qf.s1_limit && pf.y1_limit == qf.y1_limit &&
-                      pf.ds_limit == qf.ds_limit && fg.k1 == fh.k1 &&
+                      pf.ds_limit == qf.ds_limit && pf.pace_gain == qf.pace_gain && fg.k1 == fh.k1 &&
                       fg.k2 == fh.k2 && fg.k3 == fh.k3 && fg.k4 == fh.k4 && fg.mu == fh.mu &&
                       fg.lambda_s == fh.lambda_s && fg.lambda_theta == fh.lambda_theta && fg.a_s == fh.a_s &&
                       fg.a_theta == fh.a_theta && fg.b_s == fh.b_s && fg.b_theta == fh.b_theta &&

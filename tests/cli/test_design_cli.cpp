@@ -127,7 +127,7 @@ TEST(DesignCli, SmallBoxCertificatesRecheck) {
   EXPECT_GT(j["laws"][2]["bounds"]["ds"].get<double>(), 0.0);
   EXPECT_EQ(j["laws"][3]["law"], "gathering");
   // Its window set inside the handover set (1.5 m from the slot), reached
-  // from the stated initial offset (3 m along, 4 m across) within its periods.
+  // from the stated initial offset (12 m along, 4 m across) within its periods.
   EXPECT_LT(std::hypot(j["laws"][3]["bounds"]["a"].get<double>(), j["laws"][3]["bounds"]["c"].get<double>()), 1.5);
   EXPECT_GT(j["laws"][3]["periods"].get<int>(), 0);
 }
@@ -209,7 +209,7 @@ TEST(DesignCli, SynthOverrideOfAnUnknownKeyIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
-// Gathering from the edge of its initial set (3 m along, 4 m across the
+// Gathering from the edge of its initial set (12 m along, 4 m across the
 // slot): its states within their transient bounds at every sample and
 // within the window bounds after the entry time, and every run inside the
 // admissible set within the certified number of periods.
@@ -225,7 +225,7 @@ TEST(DesignCli, VerifyGatheringFindsNoErrorAboveItsBound) {
     EXPECT_GT(v["observed"].get<double>(), 0.0) << v["name"];
   }
   // The runs start on the edge of the initial set: the offsets from t = 0 are its size.
-  EXPECT_NEAR(law["variables"][6]["observed"].get<double>(), 3.0, 1e-6);
+  EXPECT_NEAR(law["variables"][6]["observed"].get<double>(), 12.0, 1e-6);
 }
 
 }  // namespace
