@@ -5,8 +5,10 @@
 // formation, formation keeping).
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Core>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "design/uncertainty.h"
 #include "vehicle/vehicle.h"
@@ -122,6 +124,40 @@ inline double leader_course_drift(const Coefficients& co, double u, double dr, d
                                   double feedback_torque, double h) {
   const LeaderCourseRate c = leader_course_rate(co, u, dr, v, beta_step, feedback_torque, h);
   return c.sample + c.change * h / 2;
+}
+
+// A sway model's one-period map, affine in the input gains: a_u and a_r
+// enter only the held force's and torque's columns, so three constructions
+// give the map at any gains exactly, A(p) = A + (p_u / a_u - 1) A_force +
+// (p_r / a_r - 1) A_torque (and E alike). construct(a_u, a_r, A, E) builds
+// the map at given gains.
+struct InputGainMap {
+  double a_u = 0, a_r = 0;
+  Eigen::MatrixXd A, E, A_force, E_force, A_torque, E_torque;
+  InputGainMap() = default;
+  template <class Construct>
+  InputGainMap(double a_u_center, double a_r_center, Construct&& construct) : a_u(a_u_center), a_r(a_r_center) {
+    Eigen::MatrixXd A2, E2;
+    construct(a_u, a_r, A, E);
+    construct(2 * a_u, a_r, A2, E2);
+    A_force = A2 - A, E_force = E2 - E;
+    construct(a_u, 2 * a_r, A2, E2);
+    A_torque = A2 - A, E_torque = E2 - E;
+  }
+  void at(const std::vector<double>& p, Eigen::MatrixXd& A_out, Eigen::MatrixXd& E_out) const {
+    const double fu = p[0] / a_u - 1, fr = p[1] / a_r - 1;
+    A_out = A + fu * A_force + fr * A_torque;
+    E_out = E + fu * E_force + fr * E_torque;
+  }
+};
+
+// The integral of e^(Z s) over [0, t], from the exponential of [[Z, I], [0, 0]] t.
+inline Eigen::MatrixXd exp_integral(const Eigen::MatrixXd& Z, double t) {
+  const Eigen::Index n = Z.rows();
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  aug.topLeftCorner(n, n) = Z;
+  aug.topRightCorner(n, n).setIdentity();
+  return (aug * t).exp().topRightCorner(n, n);
 }
 
 // The intra-period rate bounds w as a verified fixed point of `rates`

@@ -54,8 +54,8 @@ struct Construction {
 
 struct Center {
   double V = 0, a_u = 0, a_r = 0, q_r = 0, q_v = 0, kappa_u = 0, rho_r = 0, rho_v = 0;
-  Eigen::MatrixXd A, E, A_force, E_force, A_torque, E_torque;  // A(p) = A + (a_u/a_u_c - 1) A_force + ...
-  Eigen::MatrixXd Z_abs, exp_abs;                              // kZ square: |Z| (input gains at the top), e^(|Z| h)
+  InputGainMap map;                 // the period's map over the input gains
+  Eigen::MatrixXd Z_abs, exp_abs;  // kZ square: |Z| (input gains at the top), e^(|Z| h)
   // Integrals of e^(|Z_zz| s) over [0, h nu / mu], nu = 1..mu (the last: the whole period).
   std::vector<Eigen::MatrixXd> int_abs;
 };
@@ -166,29 +166,18 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
     out.A.row(xG) = G.head(kX), out.E.row(xG) = G.tail(nn);
     return out;
   };
-  {
-    const Construction at = construct(c.a_u, c.a_r), force = construct(2 * c.a_u, c.a_r),
-                       torque = construct(c.a_u, 2 * c.a_r);
-    c.A = at.A, c.E = at.E;
-    c.A_force = force.A - at.A, c.E_force = force.E - at.E;
-    c.A_torque = torque.A - at.A, c.E_torque = torque.E - at.E;
-  }
+  c.map = InputGainMap(c.a_u, c.a_r, [&](double a_u, double a_r, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
+    Construction k = construct(a_u, a_r);
+    A = std::move(k.A), E = std::move(k.E);
+  });
   // |Z| bounds the true plant's motion inside the period, the input gains at the box's top.
   c.Z_abs = continuous(co.a_u.hi, co.a_r.hi).cwiseAbs();
   c.exp_abs = (c.Z_abs * h).exp();
-  for (int nu = 1; nu <= mu; ++nu) {
-    Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(2 * kMoving, 2 * kMoving);
-    aug.topLeftCorner(kMoving, kMoving) = c.Z_abs.topLeftCorner(kMoving, kMoving);
-    aug.topRightCorner(kMoving, kMoving).setIdentity();
-    c.int_abs.push_back((aug * (h * nu / mu)).exp().topRightCorner(kMoving, kMoving));
-  }  // the last one is the whole period's
+  for (int nu = 1; nu <= mu; ++nu)
+    c.int_abs.push_back(exp_integral(c.Z_abs.topLeftCorner(kMoving, kMoving), h * nu / mu));  // the last: the whole period
   m.params = {co.a_u, co.a_r};
   m.nominal = {c.a_u, c.a_r};
-  m.step = [c](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
-    const double fu = p[0] / c.a_u - 1, fr = p[1] / c.a_r - 1;
-    A = c.A + fu * c.A_force + fr * c.A_torque;
-    E = c.E + fu * c.E_force + fr * c.E_torque;
-  };
+  m.step = [map = c.map](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) { map.at(p, A, E); };
 
   // How fast the leader's held errors can move inside a period: its speed
   // error by its feedback force and the drag mismatch; its course error by

@@ -86,7 +86,7 @@ double leader_distance(const Eigen::VectorXd& bound, const MeasurementBounds& mb
 
 struct Center {
   double V = 0, a_u = 0, a_r = 0, q_r = 0, q_v = 0, kappa_u = 0, rho_r = 0, rho_v = 0;
-  Eigen::MatrixXd A, E, A_force, E_force, A_torque, E_torque;
+  InputGainMap map;                 // the period's map over the input gains
   Eigen::MatrixXd exp_abs, whole;  // e^(|Z| h) and the integral of e^(|Z_zz| s) over the period
 };
 
@@ -189,29 +189,13 @@ SampledModel gathering_model(const control::Gains& g, const UncertaintyBox& box,
     A = Phi * P;
     E = Phi * Pn;
   };
-  {
-    Eigen::MatrixXd A2, E2;
-    construct(c.a_u, c.a_r, c.A, c.E);
-    construct(2 * c.a_u, c.a_r, A2, E2);
-    c.A_force = A2 - c.A, c.E_force = E2 - c.E;
-    construct(c.a_u, 2 * c.a_r, A2, E2);
-    c.A_torque = A2 - c.A, c.E_torque = E2 - c.E;
-  }
+  c.map = InputGainMap(c.a_u, c.a_r, construct);
   const Eigen::MatrixXd Z_abs = continuous(co.a_u.hi, co.a_r.hi).cwiseAbs();
   c.exp_abs = (Z_abs * h).exp();
-  {
-    Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(2 * kX, 2 * kX);
-    aug.topLeftCorner(kX, kX) = Z_abs.topLeftCorner(kX, kX);
-    aug.topRightCorner(kX, kX).setIdentity();
-    c.whole = (aug * h).exp().topRightCorner(kX, kX);
-  }
+  c.whole = exp_integral(Z_abs.topLeftCorner(kX, kX), h);
   m.params = {co.a_u, co.a_r};
   m.nominal = {c.a_u, c.a_r};
-  m.step = [c](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) {
-    const double fu = p[0] / c.a_u - 1, fr = p[1] / c.a_r - 1;
-    A = c.A + fu * c.A_force + fr * c.A_torque;
-    E = c.E + fu * c.E_force + fr * c.E_torque;
-  };
+  m.step = [map = c.map](const std::vector<double>& p, Eigen::MatrixXd& A, Eigen::MatrixXd& E) { map.at(p, A, E); };
 
   // The torque the law applies beyond its linear row: the line of sight's
   // atan against c / L, and its fed-forward rate L c' / (L^2 + c^2) against
