@@ -80,6 +80,20 @@ struct Tally {
   Eigen::VectorXd worst_ratio, moved, missed;
 };
 
+// A shipped gains file, the paper's vehicle, an uncertainty box and the
+// leader's path-following certificate on it: what the followers' models take.
+struct Setting {
+  control::Gains g;
+  vehicle::Params nominal;
+  UncertaintyBox box;
+  LawCertificate leader;
+  Setting(const std::string& gains, const std::string& uncertainty)
+      : g(control::load_gains(kRoot + "/models/gains/" + gains)),
+        nominal(vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml")),
+        box(load_uncertainty(kRoot + "/models/uncertainty/" + uncertainty, nominal)),
+        leader(certify(path_following_model(g, box))) {}
+};
+
 TEST(SwayModel, OnePeriodOfThePlantLiesWithinTheRemainderOfTheLinearPrediction) {
   const control::Gains g = control::load_gains(kRoot + "/models/gains/mission.yaml");
   const vehicle::Params nominal = vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml");
@@ -140,10 +154,11 @@ TEST(SwayModel, OnePeriodOfThePlantLiesWithinTheRemainderOfTheLinearPrediction) 
 // plant. Avoidance does not certify, so the starts are drawn in hand-picked
 // bounds.
 TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction) {
-  const control::Gains g = control::load_gains(kRoot + "/models/gains/mission.yaml");
-  const vehicle::Params nominal = vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml");
-  const UncertaintyBox box = load_uncertainty(kRoot + "/models/uncertainty/paper_auv_reduced.yaml", nominal);
-  const LawCertificate leader = certify(path_following_model(g, box));
+  const Setting setting("mission.yaml", "paper_auv_reduced.yaml");
+  const control::Gains& g = setting.g;
+  const vehicle::Params& nominal = setting.nominal;
+  const UncertaintyBox& box = setting.box;
+  const LawCertificate& leader = setting.leader;
   ASSERT_TRUE(leader.valid) << leader.reason;
   const SampledModel m = avoidance_model(g, box, leader);
   ASSERT_EQ(m.states.size(), 8u);
@@ -206,10 +221,11 @@ TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction
 // period of mu samples on the plant (nominal and box corners) against the
 // model's prediction A x.
 TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction) {
-  const control::Gains g = control::load_gains(kRoot + "/models/gains/small_box.yaml");
-  const vehicle::Params nominal = vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml");
-  const UncertaintyBox box = load_uncertainty(kRoot + "/models/uncertainty/paper_auv_small.yaml", nominal);
-  const LawCertificate leader = certify(path_following_model(g, box));
+  const Setting setting("small_box.yaml", "paper_auv_small.yaml");
+  const control::Gains& g = setting.g;
+  const vehicle::Params& nominal = setting.nominal;
+  const UncertaintyBox& box = setting.box;
+  const LawCertificate& leader = setting.leader;
   ASSERT_TRUE(leader.valid) << leader.reason;
   const SampledModel m = formation_model(g, box, leader);
   const LawCertificate cert = certify(m);
@@ -290,10 +306,11 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
 // leader's course-rate terms among them); the law keeps clear of its leader
 // as in a mission.
 TEST(SwayModel, OnePeriodOfTheGathererLiesWithinTheRemainderOfTheLinearPrediction) {
-  const control::Gains g = control::load_gains(kRoot + "/models/gains/small_box.yaml");
-  const vehicle::Params nominal = vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml");
-  const UncertaintyBox box = load_uncertainty(kRoot + "/models/uncertainty/paper_auv_small.yaml", nominal);
-  const LawCertificate leader = certify(path_following_model(g, box));
+  const Setting setting("small_box.yaml", "paper_auv_small.yaml");
+  const control::Gains& g = setting.g;
+  const vehicle::Params& nominal = setting.nominal;
+  const UncertaintyBox& box = setting.box;
+  const LawCertificate& leader = setting.leader;
   ASSERT_TRUE(leader.valid) << leader.reason;
   const SampledModel m = gathering_model(g, box, leader);
   const LawCertificate cert = certify_gathering(g, box, leader);
