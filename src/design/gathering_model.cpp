@@ -7,7 +7,9 @@
 // Where the law is linear: the speed command u_l - gamma a inside its clamp
 // (|gamma a| below max_extra_speed and half the leader's speed), the follower
 // on its slot's side of the leader's track (no drop-back, no crossing), no
-// other vehicle within keep_clear. The line of sight atan(-c / L) and its
+// other vehicle within keep_clear (its own leader is checked over the
+// transient by gathering_admission; the others are the mission's to keep
+// away). The line of sight atan(-c / L) and its
 // rate, fed forward, are linear to first order; the rest is the law's
 // feedback slack. Coordinates, in the frame of the leader's course chi_l
 // (Gatherer's along and across):
