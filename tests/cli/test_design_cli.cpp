@@ -150,34 +150,33 @@ TEST(DesignCli, SectorBoundCertificateCutIntoGainPiecesIsRefused) {
   EXPECT_NE(r.out.find("the stored cuts are not the model's"), std::string::npos) << r.out;
 }
 
-// Formation keeping has the sway in its model too (design/formation_model.cpp):
-// no error above its bound in steady state (from the entry time) or from t = 0.
-TEST(DesignCli, VerifyFormationFindsNoErrorAboveItsBound) {
-  const auto r = run_shoal("design verify " + kSmallBox + " --law formation --runs 200 --json");
-  ASSERT_EQ(r.code, 0) << r.out << r.err;
+// `design verify` of one small-box law with 200 runs: exit 0, passed, the
+// expected number of variables, each observed above zero and at most its
+// bound. Returns the law's JSON for the test's own checks.
+nlohmann::json verify_small_box_law(const std::string& law_name, std::size_t variables) {
+  const auto r = run_shoal("design verify " + kSmallBox + " --law " + law_name + " --runs 200 --json");
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  const auto& law = j["laws"][0];
+  const nlohmann::json law = j["laws"][0];
   EXPECT_TRUE(law["passed"].get<bool>()) << r.out;
-  ASSERT_EQ(law["variables"].size(), 12u);  // ds dV dtheta dpsi r v, in steady state and from t = 0
+  EXPECT_EQ(law["variables"].size(), variables) << r.out;
   for (const auto& v : law["variables"]) {
     EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>()) << v["name"];
     EXPECT_GT(v["observed"].get<double>(), 0.0) << v["name"];
   }
+  return law;
+}
+
+// Formation keeping has the sway in its model too (design/formation_model.cpp):
+// no error above its bound in steady state (from the entry time) or from t = 0.
+TEST(DesignCli, VerifyFormationFindsNoErrorAboveItsBound) {
+  verify_small_box_law("formation", 12);  // ds dV dtheta dpsi r v, in steady state and from t = 0
 }
 
 // Avoidance in formation, like path following, has the sway in its model:
 // no error above its bound, in steady state and from t = 0.
 TEST(DesignCli, VerifyAvoidanceFindsNoErrorAboveItsBound) {
-  const auto r = run_shoal("design verify " + kSmallBox + " --law avoidance --runs 200 --json");
-  ASSERT_EQ(r.code, 0) << r.out << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  const auto& law = j["laws"][0];
-  EXPECT_TRUE(law["passed"].get<bool>()) << r.out;
-  ASSERT_EQ(law["variables"].size(), 14u);  // s1 du ds y1 psi dr v, in steady state and from t = 0
-  for (const auto& v : law["variables"]) {
-    EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>()) << v["name"];
-    EXPECT_GT(v["observed"].get<double>(), 0.0) << v["name"];
-  }
+  verify_small_box_law("avoidance", 14);  // s1 du ds y1 psi dr v, in steady state and from t = 0
 }
 
 // A gathering certificate edited into a plain one (its bounds would then
@@ -214,17 +213,9 @@ TEST(DesignCli, SynthOverrideOfAnUnknownKeyIsRefused) {
 // within the window bounds after the entry time, and every run inside the
 // admissible set within the certified number of periods.
 TEST(DesignCli, VerifyGatheringFindsNoErrorAboveItsBound) {
-  const auto r = run_shoal("design verify " + kSmallBox + " --law gathering --runs 200 --json");
-  ASSERT_EQ(r.code, 0) << r.out << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  const auto& law = j["laws"][0];
-  EXPECT_TRUE(law["passed"].get<bool>()) << r.out;
-  ASSERT_EQ(law["variables"].size(), 13u);  // a c dV dpsi r v, in steady state and from t = 0; periods
-  for (const auto& v : law["variables"]) {
-    EXPECT_LE(v["observed"].get<double>(), v["certified"].get<double>()) << v["name"];
-    EXPECT_GT(v["observed"].get<double>(), 0.0) << v["name"];
-  }
+  const nlohmann::json law = verify_small_box_law("gathering", 13);  // a c dV dpsi r v, in steady state and from t = 0; periods
   // The runs start on the edge of the initial set: the offsets from t = 0 are its size.
+  ASSERT_GT(law["variables"].size(), 6u);
   EXPECT_NEAR(law["variables"][6]["observed"].get<double>(), 12.0, 1e-6);
 }
 

@@ -155,10 +155,7 @@ TEST(SwayModel, OnePeriodOfThePlantLiesWithinTheRemainderOfTheLinearPrediction) 
 // bounds.
 TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction) {
   const Setting setting("mission.yaml", "paper_auv_reduced.yaml");
-  const control::Gains& g = setting.g;
-  const vehicle::Params& nominal = setting.nominal;
-  const UncertaintyBox& box = setting.box;
-  const LawCertificate& leader = setting.leader;
+  const auto& [g, nominal, box, leader] = setting;
   ASSERT_TRUE(leader.valid) << leader.reason;
   const SampledModel m = avoidance_model(g, box, leader);
   ASSERT_EQ(m.states.size(), 8u);
@@ -222,10 +219,7 @@ TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction
 // model's prediction A x.
 TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction) {
   const Setting setting("small_box.yaml", "paper_auv_small.yaml");
-  const control::Gains& g = setting.g;
-  const vehicle::Params& nominal = setting.nominal;
-  const UncertaintyBox& box = setting.box;
-  const LawCertificate& leader = setting.leader;
+  const auto& [g, nominal, box, leader] = setting;
   ASSERT_TRUE(leader.valid) << leader.reason;
   const SampledModel m = formation_model(g, box, leader);
   const LawCertificate cert = certify(m);
@@ -307,10 +301,7 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
 // as in a mission.
 TEST(SwayModel, OnePeriodOfTheGathererLiesWithinTheRemainderOfTheLinearPrediction) {
   const Setting setting("small_box.yaml", "paper_auv_small.yaml");
-  const control::Gains& g = setting.g;
-  const vehicle::Params& nominal = setting.nominal;
-  const UncertaintyBox& box = setting.box;
-  const LawCertificate& leader = setting.leader;
+  const auto& [g, nominal, box, leader] = setting;
   ASSERT_TRUE(leader.valid) << leader.reason;
   const SampledModel m = gathering_model(g, box, leader);
   const LawCertificate cert = certify_gathering(g, box, leader);
