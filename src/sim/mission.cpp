@@ -135,6 +135,7 @@ class Executive {
   DetourPlan plan_detour_for(Auv& a, const guidance::Path& lane, double s_from, int o, double max_offset, double t);
   bool plan_leader_detour(Auv& a, double t, std::string& side_event);
   bool followers_ready(bool right) const;
+  bool gathered(const Auv& f, bool right) const;
   vehicle::State group_reference() const;
   vehicle::State ideal_pose(int v, bool right) const;
   control::Slot slot_for(bool right) const {
@@ -267,7 +268,7 @@ void Executive::drive_followers(Auv& a, double t) {
       // Gathered for the side its leader keeps: make the formation. Again if
       // need be: a follower whose own detour ended after the formation was
       // made is in G although MFL/MFR was its last message.
-      if (fm == Mode::G && b.right_side == right && b.gatherer->ready()) {
+      if (gathered(b, right)) {
         target = right ? Ev::MFR : Ev::MFL;
         again = true;
       }
@@ -409,9 +410,23 @@ bool Executive::followers_ready(bool right) const {
       if ((m == Mode::KRF) != right) return false;
       continue;
     }
-    if (m != Mode::G || f.right_side != right || !f.gatherer->ready()) return false;
+    if (!gathered(f, right)) return false;
   }
   return true;
+}
+
+// In G for `right`'s side and inside the keeping law's admissible set twice
+// over: against the slot it gathers for (the ideal pose down the chain, the
+// gatherer's own test) and against its actual leader, the pose the keeper
+// will regulate against. The first alone let AUV2 start keeping on an AUV1
+// still settling into its own slot: 1.69 m and 0.31 rad from the slot
+// (handover at 1.5 m, 0.15 rad), and with stiffer bearing gains it diverged.
+bool Executive::gathered(const Auv& f, bool right) const {
+  if (f.mode() != Mode::G || f.right_side != right || !f.gatherer->ready()) return false;
+  const control::Slot slot = slot_for(right);
+  const control::RelativePose rp = control::relative_pose(auv_[f.leader].x, f.x);
+  return std::abs(rp.s - slot.distance) < s_.gains.gathering.handover_ds &&
+         std::abs(control::modulo_pi(rp.theta - slot.bearing)) < s_.gains.gathering.handover_dtheta;
 }
 
 void Executive::world_events(Auv& a, double t) {

@@ -12,6 +12,7 @@
 #include "sim/mission.h"
 #include "vehicle/params_io.h"
 #include "control/formation.h"
+#include "control/saturation.h"
 #include "guidance/lawnmower.h"
 #include "report/coverage.h"
 #include "scenario/scenario_io.h"
@@ -142,6 +143,42 @@ TEST(Mission, AFollowerKeepsFormationOnlyOnALeaderThatKeepsOne) {
   EXPECT_GT(periods_auv1_off, 300u);  // AUV1 does leave its formation (own detour, gathering)
   EXPECT_EQ(blind, 0u) << blind * r.h << " s of AUV2 keeping formation on an AUV1 not keeping it";
   EXPECT_GT(r.min_separation, 3.0);
+}
+
+// The keeper regulates distance and bearing to its actual leader, so it
+// may start only inside the keeping law's admissible set against that
+// leader. The gatherer's own test reads the slot it gathers for (the ideal
+// pose down the chain); with it alone AUV2 started keeping 1.69 m and 0.31
+// rad from its slot while AUV1 was still settling (seed 1, handover at 1.5
+// m and 0.15 rad). The state moves between the test and the entry (the
+// message's delay and a period), hence the small allowance.
+TEST(Mission, FollowersStartKeepingInsideTheAdmissibleSetOfTheirActualLeader) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    scenario::Scenario s = scenario::default_scenario();
+    s.seed = seed;
+    const MissionSetup setup = mission_setup(s);
+    const MissionResult r = run_mission(setup);
+    const auto modes = modes_by_period(r);
+    const control::GatheringParams& gp = setup.gains.gathering;
+    std::vector<std::vector<const vehicle::State*>> x(modes.size(), std::vector<const vehicle::State*>(r.names.size()));
+    for (const auto& smp : r.samples) x[smp.period][smp.vehicle] = &smp.x;
+    int entries = 0;
+    for (std::size_t k = 1; k < modes.size(); ++k) {
+      for (std::size_t i = 1; i < r.names.size(); ++i) {
+        const std::string& m = modes[k][i];
+        if ((m != "KLF" && m != "KRF") || modes[k - 1][i] == m) continue;
+        ++entries;
+        const auto leader = static_cast<std::size_t>(setup.fleet[i].leader);
+        const control::RelativePose rp = control::relative_pose(*x[k][leader], *x[k][i]);
+        const double bearing = m == "KRF" ? setup.slot_bearing : -setup.slot_bearing;
+        EXPECT_LT(std::abs(rp.s - setup.slot_distance), gp.handover_ds + 0.25)
+            << "seed " << seed << ", " << r.names[i] << " at " << k * r.h << " s";
+        EXPECT_LT(std::abs(control::modulo_pi(rp.theta - bearing)), gp.handover_dtheta + 0.03)
+            << "seed " << seed << ", " << r.names[i] << " at " << k * r.h << " s";
+      }
+    }
+    EXPECT_GE(entries, 10) << "seed " << seed;  // every lane and re-formation
+  }
 }
 
 TEST(Mission, ALeaderStillGatheringAtItsLaneEndWaitsThere) {
