@@ -69,11 +69,12 @@ fleet:
     role: follower
     leader: AUV1
 
-# Written by `shoal design synth --search path_following` (docs/design.md):
-# the path-following gains are certified, on the reduced box
-# models/uncertainty/paper_auv_reduced.yaml (narrower than this mission:
-# a tenth of its measurement errors, curvature to 0.006 1/m); formation
-# keeping's, k6 and gathering's are the hand-tuned ones and not certified.
+# Written by `shoal design synth` (docs/design.md): all four laws are
+# certified, on the small box models/uncertainty/paper_auv_small.yaml,
+# which is narrower than this mission (a hundredth of its measurement
+# errors, curvature to 0.0006 1/m, gathering from 2 m by 2 m, keeping from
+# a share of gathering's window set): in this mission it is a certified
+# design, not a certified run.
 gains: models/gains/mission.yaml
 
 sensors:

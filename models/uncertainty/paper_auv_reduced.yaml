@@ -1,5 +1,5 @@
 # A reduced box, the one the path-following law is certified on
-# (models/gains/mission.yaml): a twentieth of paper_auv.yaml's
+# (models/gains/reduced_box.yaml): a twentieth of paper_auv.yaml's
 # half-widths (+-0.25 % on mass and inertia, +-1 % on the hydrodynamic
 # derivatives, speed 1.495-1.505 m/s, curvature up to 0.006 1/m), and a
 # tenth of the simulation's measurement-error bounds. Its gathering offset

@@ -62,6 +62,11 @@ ordered_json law_json(const ds::LawCertificate& c) {
     for (std::size_t i = 0; i < c.states.size() && static_cast<Eigen::Index>(i) < c.transient.size(); ++i)
       t[c.states[i]] = c.transient(static_cast<Eigen::Index>(i));
     j["transient"] = t;
+    ordered_json s = ordered_json::object();  // the start set it enters from
+    for (std::size_t i = 0; i < c.states.size() && static_cast<Eigen::Index>(i) < c.absorbing.size(); ++i)
+      s[c.states[i]] = c.absorbing(static_cast<Eigen::Index>(i));
+    j["start"] = s;
+    if (c.start_share > 0) j["start_share"] = c.start_share;
   }
   return j;
 }
@@ -82,8 +87,9 @@ std::string law_line(const ds::LawCertificate& c) {
   if (c.law == ds::Law::gathering) s += fmt::format("; admissible set within {} periods", c.admissible_periods);
   if (c.window) {
     s += fmt::format("; window form: the bounds hold once {} consecutive samples are within them, reached within {} "
-                     "periods from the start set; meanwhile within:",
-                     c.lift + 1, c.periods);
+                     "periods from the start set{}; meanwhile within:",
+                     c.lift + 1, c.periods,
+                     c.start_share > 0 ? fmt::format(" ({:.3g} of the stated formation_start)", c.start_share) : "");
     for (std::size_t i = 0; i < c.states.size(); ++i)
       s += fmt::format(" {} {:.4g}", c.states[i], c.transient(static_cast<Eigen::Index>(i)));
   }

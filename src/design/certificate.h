@@ -57,6 +57,9 @@ struct LawCertificate {
   // Gathering: periods after which every sample is inside the keeping law's
   // admissible set, from the uncertainty file's initial set (-1: none).
   int admissible_periods = -1;
+  // Formation keeping with a stated start shape: the share of it the
+  // certificate enters from (absorbing = start_share x the shape); 0: no shape.
+  double start_share = 0;
   // A window certificate (certify_window), for parameters that stay in one
   // of its pieces (`cuts`): from the start set |e_0| <= absorbing (with the
   // law's held force at the start its feedforward, as a resumed law has it),

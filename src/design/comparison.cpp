@@ -210,6 +210,11 @@ std::vector<LawCertificate> certificate_candidates(const SampledModel& model) {
   Eigen::MatrixXd A, E, T;
   model.step(model.nominal, A, E);
   std::vector<LawCertificate> tries;
+  // Only the window forms show entry from a stated start set.
+  if (model.start.size() > 0) {
+    for (int lift : model.window_lifts) tries.push_back(certify_window(model, lift, model.subdivisions));
+    if (!tries.empty()) return tries;
+  }
   std::vector<int> blocks;
   if (modal_basis(A, &T, &blocks)) tries.push_back(certify_with(model, T, blocks));
   if (!model.subsystems.empty() && lyapunov_basis(A, model.subsystems, &T))

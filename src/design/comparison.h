@@ -70,6 +70,10 @@ struct SampledModel {
   // its initial offset from the slot); empty: the largest of a few
   // fractions of the window bound that closes.
   Eigen::VectorXd start;
+  // The stated start set is a shape (formation keeping: the uncertainty
+  // file's formation_start): the certificate enters from the largest share
+  // of it, in steps of 2^(1/4) down to 1/16, and reports that share.
+  bool start_scalable = false;
   // The sector bound the model was built with (with_sector; 1: none).
   double force_sector = 1, torque_sector = 1;
 };

@@ -95,6 +95,15 @@ SampledModel formation_model(const control::Gains& g, const UncertaintyBox& box,
   // times the handover thresholds, sim/formation.cpp). (The converse, a
   // start set containing the handover set, is not shown: docs/design.md.)
   m.limits = {{zDs, 4 * g.gathering.handover_ds}, {zTh, 4 * g.gathering.handover_dtheta}};
+  // A stated start set (a shape: the certificate enters from the largest
+  // share of it that closes): the keeper's first period holds the drag
+  // cancellation alone (no feedback) and its observers start at zero.
+  if (box.formation_start.stated) {
+    const FormationStart& s = box.formation_start;
+    m.start = Eigen::VectorXd::Zero(kX);
+    m.start.head(kMoving) << s.ds, s.dV, s.dtheta, s.dpsi, s.r, s.v;
+    m.start_scalable = true;
+  }
   m.subsystems = {kX};
   m.lifts = {100, 200};
   m.window_lifts = {100, 400};

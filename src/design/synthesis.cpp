@@ -145,7 +145,12 @@ SynthesisResult synthesize(const control::Gains& start, const UncertaintyBox& bo
     };
     const Scales steer = formation_steer(r.gains.saturation);
     auto f_cost = [&](const std::vector<double>& v) {
-      return cost(quick(formation_model(f_gains(v), box, pf)), kFormationScales, opt.margin, &steer);
+      const LawCertificate c = quick(formation_model(f_gains(v), box, pf));
+      // With a stated start shape, the largest share of it first (a
+      // certified region of attraction towards the handover set), then the
+      // bounds: a share of 2^(-1/4) less costs more than the bounds vary.
+      const double shortfall = c.valid && box.formation_start.stated ? 1 - c.start_share : 0.0;
+      return cost(c, kFormationScales, opt.margin, &steer) + 10 * shortfall;
     };
     const control::FormationGains& f = r.gains.formation;
     std::vector<double> v0 = {std::log(std::max(f.k1, 1.0)), std::log(std::max(f.k2, 1.0)),

@@ -128,6 +128,18 @@ UncertaintyBox parse_uncertainty(const std::string& text, const std::string& sou
       r.fail(r.node()["avoidance_geometry"], "'avoidance_geometry' must be [lo, hi] with 0 < lo <= hi <= 1");
     b.avoidance_geometry = {g[0], g[1]};
   }
+  if (r.has("formation_start")) {
+    KeyReader f = r.child("formation_start");
+    FormationStart& s = b.formation_start;
+    s.stated = true;
+    s.ds = f.number("ds", 0, 10);
+    s.dV = f.number("dV", 0, 1);
+    s.dtheta = f.number("dtheta", 0, 0.5);
+    s.dpsi = f.number("dpsi", 0, 0.5);
+    s.r = f.number("r", 0, 1);
+    s.v = f.number("v", 0, 1);
+    f.done();
+  }
   r.done();
   build_intervals(b);
   for (std::uint64_t mask : {std::uint64_t{0}, ~std::uint64_t{0}}) {

@@ -15,6 +15,9 @@
 //   gathering:               # initial error set the gathering certificate starts from
 //     along: 60  across: 40  # m, follower's offset from its slot along / across the leader's course
 //   avoidance_geometry: [0.3, 0.8]  # d(s)/d(speed difference) on paths parallel to the leader's
+//   formation_start:         # optional: the start set formation keeping's certificate enters from
+//     ds: 0.1  dtheta: 0.01  dV: 0.003  dpsi: 0.003  r: 0.001  v: 0.001
+//                            # (m, rad, m/s, rad, rad/s, m/s); without it, fractions of its window bound
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,6 +37,14 @@ struct MeasurementBounds {
   double distance = 0, bearing = 0;                // formation: per sample of s and theta
 };
 
+// Formation keeping's start set, where the box states one: the follower's
+// errors when the keeper takes over (its feedback and rate observers start
+// at zero, as the law's first period has them).
+struct FormationStart {
+  bool stated = false;
+  double ds = 0, dV = 0, dtheta = 0, dpsi = 0, r = 0, v = 0;
+};
+
 struct UncertaintyBox {
   std::string source;
   std::vector<std::string> names;     // coefficient names, file order
@@ -45,6 +56,7 @@ struct UncertaintyBox {
   MeasurementBounds measurement;
   double gathering_along = 60, gathering_across = 40;
   Interval avoidance_geometry{0.3, 0.8};
+  FormationStart formation_start;
 
   // The box with every half-width multiplied by `factor` (and the measurement
   // bounds too): shrinking it must never make a certified bound larger.

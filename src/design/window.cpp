@@ -108,8 +108,11 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
   // Entry from the model's start set, else from s = alpha x, the largest
   // of these that closes.
   std::vector<Eigen::VectorXd> starts;
-  if (model.start.size() == n) {
+  if (model.start.size() == n && !model.start_scalable) {
     starts.push_back(model.start);
+  } else if (model.start.size() == n) {
+    // The largest share of the stated set, in steps of 2^(1/4), down to 1/16.
+    for (int i = 0; i <= 16; ++i) starts.push_back(std::pow(2.0, -0.25 * i) * model.start);
   } else if (model.start.size() > 0) {
     return fail(fmt::format("the model's start set has {} entries for {} states", model.start.size(), n));
   } else {
@@ -120,9 +123,11 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
     return model.target && model.target(model.output_slack ? Eigen::VectorXd(b + model.output_slack(b)) : b);
   };
   Eigen::VectorXd start, transient;
+  double share = 0;
   int periods = 0, target_periods = -1;
   double force = 0, torque = 0;
-  for (const Eigen::VectorXd& s : starts) {
+  for (std::size_t which = 0; which < starts.size(); ++which) {
+    const Eigen::VectorXd& s = starts[which];
     // The first N + 1 samples: the least X >= max_i (U_i s + partial_i(X)).
     auto block0 = [&](const Eigen::VectorXd& X, bool* good) {
       const Eigen::VectorXd d = disturbance(X, good);
@@ -204,6 +209,7 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
     if (!good || !reached) continue;
     // Every sample: within X until the window holds, within x after.
     start = s, transient = X.cwiseMax(x), periods = N + m * N, force = f, torque = g;
+    if (model.start_scalable) share = std::pow(2.0, -0.25 * static_cast<double>(which));
     target_periods = in_target(x) ? (target_entry >= 0 ? target_entry : periods) : -1;
     break;
   }
@@ -217,6 +223,7 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
   cert.bounds = x;
   cert.periods = periods;
   cert.admissible_periods = target_periods;
+  cert.start_share = share;
   cert.valid = true;
   return cert;
 }
@@ -244,6 +251,7 @@ LawCertificate certify_window(const SampledModel& model, int periods, int subdiv
       out.transient = out.transient.cwiseMax(c.transient);
       out.absorbing = out.absorbing.cwiseMin(c.absorbing);
       out.periods = std::max(out.periods, c.periods);
+      out.start_share = std::min(out.start_share, c.start_share);
       out.admissible_periods = out.admissible_periods < 0 || c.admissible_periods < 0
                                    ? -1
                                    : std::max(out.admissible_periods, c.admissible_periods);

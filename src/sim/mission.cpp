@@ -653,7 +653,7 @@ control::Command Executive::command(Auv& a) {
   // Its own leader among them: the slot is taken from the ideal pose, not
   // from where that leader is (it may be on its own detour). At the slot the
   // leader is s* = 11.66 m away, beyond keep_clear (gathering.keep_clear:
-  // 10 m in mission.yaml).
+  // 8 m in mission.yaml).
   for (const Auv& b : auv_) {
     if (b.index == a.index || n_others == 8) continue;
     others[n_others++] = Vec2(b.x.x, b.x.y);

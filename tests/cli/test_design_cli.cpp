@@ -17,10 +17,10 @@ namespace {
 using shoal::test::run_shoal;
 
 const std::string kRoot = SHOAL_SOURCE_DIR;
-// The gains `shoal run` uses (scenarios/*.yaml name this file).
-const std::string kShipped = kRoot + "/models/gains/mission.yaml";
+// The reduced box's gains: path following certified, the others hand-tuned.
+const std::string kShipped = kRoot + "/models/gains/reduced_box.yaml";
 
-TEST(DesignCli, ShippedPathFollowingCertificateRechecks) {
+TEST(DesignCli, ReducedBoxPathFollowingCertificateRechecks) {
   const auto r = run_shoal("design check " + kShipped + " --json");
   // The other three laws do not certify yet (docs/design.md): exit 1.
   EXPECT_EQ(r.code, 1) << r.err;
@@ -94,9 +94,10 @@ TEST(DesignCli, VerifyPathFollowingHoldsFromTheEdgeOfTheSet) {
   }
 }
 
-// The small box's gains (models/gains/small_box.yaml, written by `synth` on
-// models/uncertainty/paper_auv_small.yaml): all four laws are certified there.
-const std::string kSmallBox = kRoot + "/models/gains/small_box.yaml";
+// The gains `shoal run` uses (scenarios/*.yaml name this file), written by
+// `synth` on models/uncertainty/paper_auv_small.yaml: all four laws are
+// certified there.
+const std::string kSmallBox = kRoot + "/models/gains/mission.yaml";
 
 std::string small_box_text() {
   std::ifstream in(kSmallBox);
@@ -112,7 +113,7 @@ shoal::test::Outcome check_edited_small_box(const std::string& edited, const std
                    kRoot + "/models/uncertainty/paper_auv_small.yaml");
 }
 
-TEST(DesignCli, SmallBoxCertificatesRecheck) {
+TEST(DesignCli, MissionCertificatesRecheck) {
   const auto r = run_shoal("design check " + kSmallBox + " --json");
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -123,11 +124,17 @@ TEST(DesignCli, SmallBoxCertificatesRecheck) {
   }
   EXPECT_EQ(j["laws"][1]["law"], "formation");
   EXPECT_GT(j["laws"][1]["bounds"]["ds"].get<double>(), 0.0);
+  // Entered from a share of the stated start shape (formation_start, ds
+  // 0.2 m), not from a fraction of its own window bound.
+  const double share = j["laws"][1]["start_share"].get<double>();
+  EXPECT_GT(share, 0.0);
+  EXPECT_LE(share, 1.0);
+  EXPECT_NEAR(j["laws"][1]["start"]["ds"].get<double>(), share * 0.2, 1e-9);
   EXPECT_EQ(j["laws"][2]["law"], "avoidance");
   EXPECT_GT(j["laws"][2]["bounds"]["ds"].get<double>(), 0.0);
   EXPECT_EQ(j["laws"][3]["law"], "gathering");
   // Its window set inside the handover set (1.5 m from the slot), reached
-  // from the stated initial offset (12 m along, 4 m across) within its periods.
+  // from the stated initial offset (2 m along, 2 m across) within its periods.
   EXPECT_LT(std::hypot(j["laws"][3]["bounds"]["a"].get<double>(), j["laws"][3]["bounds"]["c"].get<double>()), 1.5);
   EXPECT_GT(j["laws"][3]["periods"].get<int>(), 0);
 }
@@ -208,7 +215,7 @@ TEST(DesignCli, SynthOverrideOfAnUnknownKeyIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
-// Gathering from the edge of its initial set (12 m along, 4 m across the
+// Gathering from the edge of its initial set (2 m along, 2 m across the
 // slot): its states within their transient bounds at every sample and
 // within the window bounds after the entry time, and every run inside the
 // admissible set within the certified number of periods.
@@ -216,7 +223,7 @@ TEST(DesignCli, VerifyGatheringFindsNoErrorAboveItsBound) {
   const nlohmann::json law = verify_small_box_law("gathering", 13);  // a c dV dpsi r v, in steady state and from t = 0; periods
   // The runs start on the edge of the initial set: the offsets from t = 0 are its size.
   ASSERT_GT(law["variables"].size(), 6u);
-  EXPECT_NEAR(law["variables"][6]["observed"].get<double>(), 12.0, 1e-6);
+  EXPECT_NEAR(law["variables"][6]["observed"].get<double>(), 2.0, 1e-6);
 }
 
 }  // namespace

@@ -289,6 +289,14 @@ TEST(Design, UncertaintyFileErrorsNameTheKey) {
   t = good;
   t.replace(t.find("speed: [1.4, 1.6]"), 17, "speed: [1.6, 1.4]");
   EXPECT_NE(message(t).find("speed"), std::string::npos) << message(t);
+  // formation_start is optional; where stated, every entry is required and checked.
+  const std::string start = "formation_start: {ds: 0.2, dtheta: 0.028, dV: 0.0095, dpsi: 0.011, r: 0.0038, v: 0.0043}\n";
+  EXPECT_TRUE(parse_uncertainty(good + start, "u.yaml", p).formation_start.stated);
+  EXPECT_FALSE(parse_uncertainty(good, "u.yaml", p).formation_start.stated);
+  t = good + "formation_start: {ds: -0.2, dtheta: 0.028, dV: 0.0095, dpsi: 0.011, r: 0.0038, v: 0.0043}\n";
+  EXPECT_NE(message(t).find("formation_start.ds"), std::string::npos) << message(t);
+  t = good + "formation_start: {ds: 0.2, dtheta: 0.028, dV: 0.0095, dpsi: 0.011, r: 0.0038}\n";
+  EXPECT_NE(message(t).find("formation_start.v"), std::string::npos) << message(t);
 }
 
 
@@ -298,12 +306,12 @@ TEST(Design, UncertaintyFileErrorsNameTheKey) {
 namespace shoal::design {
 namespace {
 
-// The shipped path-following certificate (its stored form: one period with
-// its T, or lifted over its periods): shrinking the box about its center
-// never enlarges a bound, and the recomputation from the file gives the
-// stored bounds.
-TEST(Design, ShippedCertificateBoundsShrinkWithTheBox) {
-  const std::string file = SHOAL_SOURCE_DIR "/models/gains/mission.yaml";
+// The reduced box's path-following certificate (its stored form: one period
+// with its T, or lifted over its periods): shrinking the box about its
+// center never enlarges a bound, and the recomputation from the file gives
+// the stored bounds.
+TEST(Design, ReducedBoxCertificateBoundsShrinkWithTheBox) {
+  const std::string file = SHOAL_SOURCE_DIR "/models/gains/reduced_box.yaml";
   const control::Gains g = control::load_gains(file);
   const auto cert = parse_certificate(control::read_text_file(file, "gains"), file);
   ASSERT_TRUE(cert.has_value());
@@ -330,12 +338,15 @@ TEST(Design, ShippedCertificateBoundsShrinkWithTheBox) {
   }
 }
 
-// The same for the small box's four certificates, each recomputed in its
-// stored form with the leader's certificate of the shrunk box (gathering's
-// from the same initial offset, which scaling leaves as it is: neither its
-// bounds nor its periods to the admissible set may grow).
-TEST(Design, SmallBoxCertificatesShrinkWithTheBox) {
-  const std::string file = SHOAL_SOURCE_DIR "/models/gains/small_box.yaml";
+// The same for the four certificates of the gains `shoal run` uses (on the
+// small box), each recomputed in its stored form with the leader's
+// certificate of the shrunk box. Gathering starts from the same initial
+// offset, which scaling leaves as it is: neither its bounds nor its periods
+// to the admissible set may grow. Formation keeping enters from the largest
+// share of its start shape that closes, which may grow in a smaller box:
+// the shrunk boxes' certificates start from the full box's start set.
+TEST(Design, MissionCertificatesShrinkWithTheBox) {
+  const std::string file = SHOAL_SOURCE_DIR "/models/gains/mission.yaml";
   const control::Gains g = control::load_gains(file);
   const auto cert = parse_certificate(control::read_text_file(file, "gains"), file);
   ASSERT_TRUE(cert.has_value());
@@ -345,22 +356,25 @@ TEST(Design, SmallBoxCertificatesShrinkWithTheBox) {
     if (s.window) return certify_window(m, s.lift, s.subdivisions);
     return s.lift > 1 ? certify_lifted(m, s.lift, s.subdivisions) : certify_with(m, s.T, s.blocks);
   };
-  auto all = [&](const UncertaintyBox& b) {
+  auto all = [&](const UncertaintyBox& b, const std::vector<LawCertificate>* from) {
     std::vector<LawCertificate> out;
     out.push_back(redo(path_following_model(g, b), cert->laws[0]));
-    out.push_back(redo(formation_model(g, b, out[0]), cert->laws[1]));
+    SampledModel keeping = formation_model(g, b, out[0]);
+    if (from) keeping.start = (*from)[1].absorbing, keeping.start_scalable = false;
+    out.push_back(redo(keeping, cert->laws[1]));
     out.push_back(redo(avoidance_model(g, b, out[0]), cert->laws[2]));
     out.push_back(gathering_admission(redo(gathering_model(g, b, out[0]), cert->laws[3]), g, b.measurement));
     return out;
   };
-  const std::vector<LawCertificate> full = all(box);
+  const std::vector<LawCertificate> full = all(box, nullptr);
   for (std::size_t l = 0; l < 4; ++l) {
     ASSERT_TRUE(full[l].valid) << law_name(cert->laws[l].law) << ": " << full[l].reason;
     for (Eigen::Index i = 0; i < full[l].bounds.size(); ++i)
       EXPECT_NEAR(full[l].bounds(i), cert->laws[l].bounds(i), 1e-6 * cert->laws[l].bounds(i));
   }
+  EXPECT_GT(full[1].start_share, 0.0);  // formation keeping from a share of its stated start shape
   for (double f : {0.5, 0.0}) {
-    const std::vector<LawCertificate> c = all(box.scaled(f));
+    const std::vector<LawCertificate> c = all(box.scaled(f), &full);
     for (std::size_t l = 0; l < 4; ++l) {
       SCOPED_TRACE(std::string(law_name(full[l].law)) + " at " + std::to_string(f));
       ASSERT_TRUE(c[l].valid) << c[l].reason;

@@ -95,7 +95,7 @@ struct Setting {
 };
 
 TEST(SwayModel, OnePeriodOfThePlantLiesWithinTheRemainderOfTheLinearPrediction) {
-  const control::Gains g = control::load_gains(kRoot + "/models/gains/mission.yaml");
+  const control::Gains g = control::load_gains(kRoot + "/models/gains/reduced_box.yaml");
   const vehicle::Params nominal = vehicle::load_params(kRoot + "/models/vehicles/paper_auv.yaml");
   const UncertaintyBox box = load_uncertainty(kRoot + "/models/uncertainty/paper_auv_reduced.yaml", nominal);
   const SampledModel m = path_following_model(g, box);
@@ -154,7 +154,7 @@ TEST(SwayModel, OnePeriodOfThePlantLiesWithinTheRemainderOfTheLinearPrediction) 
 // plant. Avoidance does not certify, so the starts are drawn in hand-picked
 // bounds.
 TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction) {
-  const Setting setting("mission.yaml", "paper_auv_reduced.yaml");
+  const Setting setting("reduced_box.yaml", "paper_auv_reduced.yaml");
   const auto& [g, nominal, box, leader] = setting;
   ASSERT_TRUE(leader.valid) << leader.reason;
   const SampledModel m = avoidance_model(g, box, leader);
@@ -218,7 +218,7 @@ TEST(SwayModel, OnePeriodOfTheAvoiderLiesWithinTheRemainderOfTheLinearPrediction
 // period of mu samples on the plant (nominal and box corners) against the
 // model's prediction A x.
 TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction) {
-  const Setting setting("small_box.yaml", "paper_auv_small.yaml");
+  const Setting setting("mission.yaml", "paper_auv_small.yaml");
   const auto& [g, nominal, box, leader] = setting;
   ASSERT_TRUE(leader.valid) << leader.reason;
   const SampledModel m = formation_model(g, box, leader);
@@ -300,7 +300,7 @@ TEST(SwayModel, OnePeriodOfTheKeeperLiesWithinTheRemainderOfTheLinearPrediction)
 // leader's course-rate terms among them); the law keeps clear of its leader
 // as in a mission.
 TEST(SwayModel, OnePeriodOfTheGathererLiesWithinTheRemainderOfTheLinearPrediction) {
-  const Setting setting("small_box.yaml", "paper_auv_small.yaml");
+  const Setting setting("mission.yaml", "paper_auv_small.yaml");
   const auto& [g, nominal, box, leader] = setting;
   ASSERT_TRUE(leader.valid) << leader.reason;
   const SampledModel m = gathering_model(g, box, leader);

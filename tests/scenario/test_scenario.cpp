@@ -543,9 +543,9 @@ TEST(Scenario, ProblemInAReferencedFileNamesThatFileAndTheKey) {
   const fs::path tmp = fs::temp_directory_path() / ("shoal_scenario_badref_" + std::to_string(getpid()));
   fs::create_directories(tmp);
   std::string g = slurp(kRoot + "/models/gains/mission.yaml");
-  const auto at = g.find("  k6: 150");
+  const auto at = g.find("  k6: ");
   ASSERT_NE(at, std::string::npos);
-  g.replace(at, 9, "  k6: fast");
+  g.replace(at, g.find('\n', at) - at, "  k6: fast");
   const fs::path gains = tmp / "gains.yaml";
   std::ofstream(gains) << g;
   std::string text = kBase;
