@@ -7,6 +7,11 @@
 
 namespace shoal::control {
 
+bool within_handover(const RelativePose& rp, const Slot& slot, const GatheringParams& g, double factor) {
+  return std::abs(rp.s - slot.distance) < factor * g.handover_ds &&
+         std::abs(modulo_pi(rp.theta - slot.bearing)) < factor * g.handover_dtheta;
+}
+
 Gatherer::Gatherer(const vehicle::Params& follower, const Gains& gains, Slot slot)
     : params_(&follower), g_(gains.gathering), sat_(gains.saturation), h_(gains.h),
       slot_(slot) {}
@@ -92,9 +97,7 @@ Command Gatherer::update(const vehicle::State& leader, const vehicle::State& f, 
   const Command cmd = saturated_command(*params_, f, fs_raw, gs_raw, sat_, h_);
 
   const RelativePose rp = relative_pose(leader, f);
-  ready_ = std::abs(rp.s - slot_.distance) < g_.handover_ds &&
-           std::abs(modulo_pi(rp.theta - slot_.bearing)) < g_.handover_dtheta &&
-           std::hypot(along_, across_) < 2 * g_.handover_ds;  // the slot itself, not its mirror ahead
+  ready_ = within_handover(rp, slot_, g_) && std::hypot(along_, across_) < 2 * g_.handover_ds;  // the slot itself, not its mirror ahead
   return cmd;
 }
 

@@ -21,6 +21,11 @@
 
 namespace shoal::control {
 
+// Inside the keeping law's admissible set (the handover set) scaled by
+// `factor`: the distance and bearing errors against `slot` below factor
+// times gathering's handover_ds and handover_dtheta.
+bool within_handover(const RelativePose& rp, const Slot& slot, const GatheringParams& g, double factor = 1.0);
+
 class Gatherer {
  public:
   // m/s: the slowest it goes while the slot moves (for steerage), and the

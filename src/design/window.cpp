@@ -108,11 +108,15 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
   // Entry from the model's start set, else from s = alpha x, the largest
   // of these that closes.
   std::vector<Eigen::VectorXd> starts;
+  std::vector<double> shares;  // of a scalable stated start set, one per start
   if (model.start.size() == n && !model.start_scalable) {
     starts.push_back(model.start);
   } else if (model.start.size() == n) {
     // The largest share of the stated set, in steps of 2^(1/4), down to 1/16.
-    for (int i = 0; i <= 16; ++i) starts.push_back(std::pow(2.0, -0.25 * i) * model.start);
+    for (int i = 0; i <= 16; ++i) {
+      shares.push_back(std::pow(2.0, -0.25 * i));
+      starts.push_back(shares.back() * model.start);
+    }
   } else if (model.start.size() > 0) {
     return fail(fmt::format("the model's start set has {} entries for {} states", model.start.size(), n));
   } else {
@@ -209,7 +213,7 @@ LawCertificate window_box(const SampledModel& model, const std::vector<Interval>
     if (!good || !reached) continue;
     // Every sample: within X until the window holds, within x after.
     start = s, transient = X.cwiseMax(x), periods = N + m * N, force = f, torque = g;
-    if (model.start_scalable) share = std::pow(2.0, -0.25 * static_cast<double>(which));
+    if (!shares.empty()) share = shares[which];
     target_periods = in_target(x) ? (target_entry >= 0 ? target_entry : periods) : -1;
     break;
   }

@@ -48,8 +48,7 @@ FormationResult run_formation(const vehicle::Integrator& integrator, const contr
   }
   for (int i = 1; i < n; ++i) {
     const control::RelativePose rp = control::relative_pose(x[i - 1], x[i]);
-    keeping[i] = std::abs(rp.s - slot.distance) < gains.gathering.handover_ds &&
-                 std::abs(control::modulo_pi(rp.theta - slot.bearing)) < gains.gathering.handover_dtheta &&
+    keeping[i] = control::within_handover(rp, slot, gains.gathering) &&
                  (control::slot_point(x[i - 1], slot) - guidance::Vec2(x[i].x, x[i].y)).norm() <
                      2 * gains.gathering.handover_ds;
     if (keeping[i]) r.followers[i - 1].handover_time = 0;
@@ -97,8 +96,7 @@ FormationResult run_formation(const vehicle::Integrator& integrator, const contr
         }
       } else {
         const control::RelativePose now = control::relative_pose(x[i - 1], x[i]);
-        if (std::abs(now.s - slot.distance) > 4 * gains.gathering.handover_ds ||
-            std::abs(control::modulo_pi(now.theta - slot.bearing)) > 4 * gains.gathering.handover_dtheta) {
+        if (!control::within_handover(now, slot, gains.gathering, 4)) {
           keeping[i] = false;  // far outside the keeping law's region: gather again
           ++rep.regathers;
         }

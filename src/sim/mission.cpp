@@ -423,10 +423,7 @@ bool Executive::followers_ready(bool right) const {
 // (handover at 1.5 m, 0.15 rad), and with stiffer bearing gains it diverged.
 bool Executive::gathered(const Auv& f, bool right) const {
   if (f.mode() != Mode::G || f.right_side != right || !f.gatherer->ready()) return false;
-  const control::Slot slot = slot_for(right);
-  const control::RelativePose rp = control::relative_pose(auv_[f.leader].x, f.x);
-  return std::abs(rp.s - slot.distance) < s_.gains.gathering.handover_ds &&
-         std::abs(control::modulo_pi(rp.theta - slot.bearing)) < s_.gains.gathering.handover_dtheta;
+  return control::within_handover(control::relative_pose(auv_[f.leader].x, f.x), slot_for(right), s_.gains.gathering);
 }
 
 void Executive::world_events(Auv& a, double t) {
