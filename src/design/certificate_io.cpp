@@ -139,6 +139,13 @@ void emit_box(YAML::Emitter& out, const UncertaintyBox& box) {
       << YAML::EndMap;
   out << YAML::Key << "avoidance_geometry" << YAML::Value << YAML::Flow << YAML::BeginSeq << box.avoidance_geometry.lo
       << box.avoidance_geometry.hi << YAML::EndSeq;
+  if (const FormationStart& s = box.formation_start; s.stated) {
+    out << YAML::Key << "formation_start" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    for (const auto& [k, v] : {std::pair{"ds", s.ds}, {"dtheta", s.dtheta}, {"dV", s.dV}, {"dpsi", s.dpsi}, {"r", s.r},
+                               {"v", s.v}})
+      out << YAML::Key << k << YAML::Value << v;
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
 }
 

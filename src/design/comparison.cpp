@@ -235,10 +235,14 @@ std::vector<LawCertificate> certificate_candidates(const SampledModel& model) {
 
 LawCertificate certify(const SampledModel& model) {
   const std::vector<LawCertificate> tries = certificate_candidates(model);
+  // From a scalable start set the larger share wins first, then the bounds.
+  auto better = [](const LawCertificate& a, const LawCertificate& b) {
+    if (a.valid && b.valid && a.start_share != b.start_share) return a.start_share > b.start_share;
+    return score(a) < score(b) || (!b.valid && !a.valid && a.rho < b.rho);
+  };
   std::size_t best = 0;
   for (std::size_t i = 1; i < tries.size(); ++i)
-    if (score(tries[i]) < score(tries[best]) || (!tries[best].valid && !tries[i].valid && tries[i].rho < tries[best].rho))
-      best = i;
+    if (better(tries[i], tries[best])) best = i;
   return tries[best];
 }
 

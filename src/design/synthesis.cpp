@@ -150,7 +150,8 @@ SynthesisResult synthesize(const control::Gains& start, const UncertaintyBox& bo
       // certified region of attraction towards the handover set), then the
       // bounds: a share of 2^(-1/4) less costs more than the bounds vary.
       const double shortfall = c.valid && box.formation_start.stated ? 1 - c.start_share : 0.0;
-      return cost(c, kFormationScales, opt.margin, &steer) + 10 * shortfall;
+      const double headroom = c.valid && box.formation_start.stated ? c.force_share + c.torque_share : 0.0;
+      return cost(c, kFormationScales, opt.margin, &steer) + 10 * shortfall + headroom;
     };
     const control::FormationGains& f = r.gains.formation;
     std::vector<double> v0 = {std::log(std::max(f.k1, 1.0)), std::log(std::max(f.k2, 1.0)),

@@ -139,6 +139,21 @@ TEST(DesignCli, MissionCertificatesRecheck) {
   EXPECT_GT(j["laws"][3]["periods"].get<int>(), 0);
 }
 
+// The certificate echoes formation keeping's start shape with the rest of
+// the box: checked against a box whose shape differs, it fails.
+TEST(DesignCli, AStartShapeOtherThanTheCertificatesDoesNotCheck) {
+  std::ifstream in(kRoot + "/models/uncertainty/paper_auv_small.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string edited = std::regex_replace(text, std::regex(R"(\n  ds: 0\.2\n)"), "\n  ds: 0.3\n");
+  ASSERT_NE(edited, text);
+  const auto path = shoal::test::cli_scratch("other_start_shape.yaml");
+  std::ofstream(path) << edited;
+  const auto r = run_shoal("design check " + kSmallBox + " --vehicle " + kRoot + "/models/vehicles/paper_auv.yaml --uncertainty " +
+                           path.string());
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("the box echoed in the certificate differs"), std::string::npos) << r.out;
+}
+
 // A sector bound makes the input gain vary from period to period, so a
 // certificate cut into pieces of that gain (a union that holds only while
 // the gain stays in one piece) is refused, however the file is edited.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <unsupported/Eigen/MatrixFunctions>
@@ -78,6 +79,34 @@ TEST(Comparison, WindowEntryIntoATargetSetIsBoundedByTheWorstCase) {
   const LawCertificate wrong = certify_window(m, N, 1);
   EXPECT_FALSE(wrong.valid);
   EXPECT_NE(wrong.reason.find("start set"), std::string::npos) << wrong.reason;
+}
+
+// A scalable start set: the certificate enters from the largest share of
+// it, on the grid 2^(-i/4), whose transient stays in the remainder's region.
+// e+ = 0.9 e + 1 from |e| <= s stays within max(s, 10), so with the region
+// |e| <= 60 and the shape 200 the share is 2^(-7/4) = 0.297 (59.5), not
+// 2^(-6/4) = 0.354 (70.7).
+TEST(Comparison, ScalableStartSetEntersFromItsLargestClosingShare) {
+  SampledModel m = scalar(0.9, 0.9);
+  m.remainder = [](const Eigen::VectorXd& e) {
+    return Eigen::VectorXd::Constant(1, e(0) <= 60 ? 0.0 : std::numeric_limits<double>::infinity());
+  };
+  m.start = Eigen::VectorXd::Constant(1, 200.0);
+  m.start_scalable = true;
+  const LawCertificate c = certify_window(m, 10, 1);
+  ASSERT_TRUE(c.valid) << c.reason;
+  EXPECT_DOUBLE_EQ(c.start_share, std::pow(2.0, -1.75));
+  EXPECT_NEAR(c.absorbing(0), 200 * std::pow(2.0, -1.75), 1e-9);
+  EXPECT_LE(c.transient(0), 60.0);
+  m.start_scalable = false;  // the whole shape as a stated set: refused
+  EXPECT_FALSE(certify_window(m, 10, 1).valid);
+  // Through certify: only the window forms are tried.
+  m.start_scalable = true;
+  m.window_lifts = {10, 40};
+  const LawCertificate best = certify(m);
+  ASSERT_TRUE(best.valid) << best.reason;
+  EXPECT_TRUE(best.window);
+  EXPECT_DOUBLE_EQ(best.start_share, std::pow(2.0, -1.75));
 }
 
 TEST(Comparison, UnstableVertexIsRejected) {
@@ -384,6 +413,10 @@ TEST(Design, MissionCertificatesShrinkWithTheBox) {
         EXPECT_LE(c[l].transient(i), full[l].transient(i) * (1 + 1e-9)) << c[l].states[static_cast<std::size_t>(i)];
       EXPECT_LE(c[l].admissible_periods, full[l].admissible_periods);
     }
+    // From the stated shape itself the shrunk box enters from no smaller a share.
+    const LawCertificate own = redo(formation_model(g, box.scaled(f), c[0]), cert->laws[1]);
+    ASSERT_TRUE(own.valid) << f << ": " << own.reason;
+    EXPECT_GE(own.start_share, full[1].start_share) << f;
   }
 }
 

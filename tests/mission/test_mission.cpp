@@ -151,7 +151,7 @@ TEST(Mission, AFollowerKeepsFormationOnlyOnALeaderThatKeepsOne) {
 // pose down the chain); with it alone AUV2 started keeping 1.69 m and 0.31
 // rad from its slot while AUV1 was still settling (seed 1, handover at 1.5
 // m and 0.15 rad). The state moves between the test and the entry (the
-// message's delay and a period), hence the small allowance.
+// message's delay and a period), hence the small allowance (0.1 m, 0.03 rad).
 TEST(Mission, FollowersStartKeepingInsideTheAdmissibleSetOfTheirActualLeader) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     scenario::Scenario s = scenario::default_scenario();
@@ -171,7 +171,7 @@ TEST(Mission, FollowersStartKeepingInsideTheAdmissibleSetOfTheirActualLeader) {
         const auto leader = static_cast<std::size_t>(setup.fleet[i].leader);
         const control::RelativePose rp = control::relative_pose(*x[k][leader], *x[k][i]);
         const double bearing = m == "KRF" ? setup.slot_bearing : -setup.slot_bearing;
-        EXPECT_LT(std::abs(rp.s - setup.slot_distance), gp.handover_ds + 0.25)
+        EXPECT_LT(std::abs(rp.s - setup.slot_distance), gp.handover_ds + 0.1)
             << "seed " << seed << ", " << r.names[i] << " at " << k * r.h << " s";
         EXPECT_LT(std::abs(control::modulo_pi(rp.theta - bearing)), gp.handover_dtheta + 0.03)
             << "seed " << seed << ", " << r.names[i] << " at " << k * r.h << " s";
