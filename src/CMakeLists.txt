@@ -133,6 +133,13 @@ target_link_libraries(shoal_scenario PUBLIC shoal_vehicle shoal_guidance shoal_c
   PRIVATE yaml-cpp fmt::fmt)
 target_compile_definitions(shoal_scenario PRIVATE SHOAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Command-line values checked like scenario values (numbers in ranges, seeds,
+# files found as a scenario's references are); a library so the fuzzers reach it.
+add_library(shoal_cli_args cli/arguments.cpp)
+target_include_directories(shoal_cli_args PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shoal_cli_args PUBLIC shoal_scenario PRIVATE fmt::fmt)
+target_compile_definitions(shoal_cli_args PRIVATE SHOAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 if(NOT SHOAL_FUZZ)
   add_executable(shoal
     cli/main.cpp
@@ -144,7 +151,7 @@ if(NOT SHOAL_FUZZ)
     cli/output.cpp
   )
   target_link_libraries(shoal PRIVATE shoal_des CLI11::CLI11 nlohmann_json::nlohmann_json)
-  target_link_libraries(shoal PRIVATE shoal_vehicle shoal_sim shoal_scenario shoal_report shoal_design yaml-cpp)
+  target_link_libraries(shoal PRIVATE shoal_cli_args shoal_vehicle shoal_sim shoal_scenario shoal_report shoal_design yaml-cpp)
   target_compile_definitions(shoal PRIVATE SHOAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(shoal PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()

@@ -1,0 +1,57 @@
+#pragma once
+// Command-line values, checked at the boundary like scenario values: every
+// number is finite and inside a stated range with its unit, seeds fit, and a
+// file named on the command line is found as a scenario's references are
+// (the working folder, then the project's data, then the built-in copies).
+// Every problem is one shoal::InputError naming the option.
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scenario/scenario_io.h"
+
+namespace shoal::cli {
+
+// An interval of admissible values; open or closed at each end.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+
+  static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+  static Range positive_up_to(double hi) { return {0, hi, true, false}; }      // (0, hi]
+  static Range non_negative_up_to(double hi) { return {0, hi, false, false}; }  // [0, hi]
+  bool contains(double v) const;
+  std::string text() const;  // "(0, 1e+05]"
+};
+
+// One decimal number (no hex, no inf/nan, no trailing characters) in `range`.
+// `option` names it in the message ("--line"), `unit` follows the range ("m").
+double parse_number(std::string_view option, std::string_view text, const Range& range, std::string_view unit);
+
+// A whole number in [0, 2^64 - 1]; "-1" is refused, not wrapped.
+std::uint64_t parse_seed(std::string_view option, std::string_view text);
+
+// An integer in [lo, hi].
+long long parse_integer(std::string_view option, std::string_view text, long long lo, long long hi);
+
+// `count` comma-separated numbers, the i-th in ranges[i] with units[i]; names[i]
+// names it in messages ("--state: psi_deg: ...").
+struct Component {
+  std::string_view name;
+  Range range;
+  std::string_view unit;
+};
+std::vector<double> parse_list(std::string_view option, std::string_view text, const std::vector<Component>& components);
+
+// A file named on the command line: its text and where it was found. Looked
+// for as a scenario's references are: the working folder, then the project's
+// source folder, then the built-in copies; the message lists where it looked.
+scenario::Resolved resolve_input(std::string_view option, const std::string& path);
+// The same, for commands that need a path on disk (they read it themselves):
+// the working folder, then the project's source folder.
+std::string resolve_input_path(std::string_view option, const std::string& path);
+
+}  // namespace shoal::cli
