@@ -95,6 +95,7 @@ target_link_libraries(shoal_sim PUBLIC shoal_control shoal_mission shoal_scenari
 add_library(shoal_report
   report/figure.cpp
   report/coverage.cpp
+  report/result_folder.cpp
 )
 target_include_directories(shoal_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shoal_report PUBLIC shoal_des PRIVATE PkgConfig::CAIRO fmt::fmt)

@@ -8,12 +8,15 @@
 
 #include <fmt/format.h>
 
+#include "cli/arguments.h"
 #include "cli/commands.h"
+#include "cli/exit_codes.h"
 #include "cli/output.h"
 #include "des/input_error.h"
 #include "des/model_io.h"
 #include "report/coverage.h"
 #include "report/figure.h"
+#include "report/result_folder.h"
 #include "scenario/scenario_io.h"
 #include "sim/mission.h"
 #include "sim/mission_output.h"
@@ -69,15 +72,33 @@ void write_text(const fs::path& p, const std::string& text) {
 }
 
 struct RunOptions {
-  std::string file, out;
+  std::string file, out, seed;
+  bool out_given = false, seed_given = false, force = false;
   bool quiet = false, json = false;
-  std::uint64_t seed = 0;
-  bool seed_given = false;
 };
 
+std::string metres(double v) { return std::isfinite(v) ? fmt::format("{:.2f} m", v) : std::string("n/a"); }
+
+std::string keeping_text(const sim::ErrorWindow& w) {
+  if (w.ds.n == 0) return "never kept";
+  return fmt::format("{:.3f} m / {:.4f} rad", w.ds.rms(), w.dtheta.rms());
+}
+
 void run_command(const RunOptions& o) {
-  scenario::Scenario s = o.file.empty() ? scenario::default_scenario() : scenario::load_scenario(o.file);
-  if (o.seed_given) s.seed = o.seed;
+  scenario::Scenario s;
+  if (o.file.empty()) {
+    s = scenario::default_scenario();
+  } else {
+    const scenario::Resolved r = resolve_input("scenario", o.file);
+    s = scenario::parse_scenario(r.text, r.location, scenario::ResourceResolver::standard());
+  }
+  if (o.seed_given) s.seed = parse_seed("--seed", o.seed);
+  // The default path is shoal's own (out/NAME-seedN): an earlier result there
+  // is replaced; a path the user names is replaced only with --force.
+  const fs::path target = o.out_given ? fs::path(o.out)
+                                      : fs::path("out") / fmt::format("{}-seed{}", report::folder_name(s.name), s.seed);
+  report::ResultFolder folder(target, o.out_given ? "--out" : "the default result folder", !o.out_given || o.force);
+
   sim::MissionSetup setup = sim::mission_setup(s);
   const bool bar = !o.quiet && !o.json && ::isatty(STDERR_FILENO);
   if (bar) {
@@ -95,48 +116,48 @@ void run_command(const RunOptions& o) {
   const double covered =
       report::covered_share(area, fig.circles, fig.polygons, fig.tracks, s.sensors.swath_width, 1.0);
 
-  const fs::path out = o.out.empty() ? fs::path("out") / fmt::format("{}-seed{}", s.name, s.seed) : fs::path(o.out);
-  const fs::path tmp = out.parent_path() / (".tmp-" + out.filename().string());
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp, ec);
-  if (ec) throw InputError(out.string(), 0, "cannot create the result folder: " + ec.message());
+  const std::vector<sim::Failure> failures = sim::mission_failures(r, s.min_separation);
+  const fs::path out = folder.target();
   nlohmann::ordered_json extra = {{"scenario", s.name},
                                   {"seed", s.seed},
+                                  {"min_separation_bound_m", s.min_separation},
                                   {"covered_share", covered},
                                   {"swath_width_m", s.sensors.swath_width},
                                   {"files", {"trajectories.csv", "events.csv", "scenario.yaml", "summary.json",
                                              "figure.svg", "figure.png"}}};
-  const nlohmann::ordered_json summary = sim::summary_json(r, extra);
-  try {
-    write_text(tmp / "trajectories.csv", sim::trajectories_csv(r));
-    write_text(tmp / "events.csv", sim::events_csv(r));
-    write_text(tmp / "scenario.yaml", scenario::write_scenario(s));
-    write_text(tmp / "summary.json", summary.dump(2) + "\n");
-    report::render_figure(fig, (tmp / "figure.svg").string(), (tmp / "figure.png").string());
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
-  }
-  fs::remove_all(out, ec);
-  fs::rename(tmp, out, ec);
-  if (ec) throw InputError(out.string(), 0, "cannot move the result folder into place: " + ec.message());
+  const nlohmann::ordered_json summary = sim::summary_json(r, failures, extra);
+  const fs::path& tmp = folder.staging();
+  write_text(tmp / "trajectories.csv", sim::trajectories_csv(r));
+  write_text(tmp / "events.csv", sim::events_csv(r));
+  write_text(tmp / "scenario.yaml", scenario::write_scenario(s));
+  write_text(tmp / "summary.json", summary.dump(2) + "\n");
+  report::render_figure(fig, (tmp / "figure.svg").string(), (tmp / "figure.png").string());
+  folder.commit();
 
   Report rep(o.json);
   rep.line(fmt::format("scenario: {} ({}), seed {}", s.name, o.file.empty() ? "built in" : o.file, s.seed));
   rep.line(fmt::format("outcome: {} after {:.0f} s; covered {:.1f} % of the area outside obstacles", r.outcome,
                        r.mission_time, 100 * covered));
-  rep.line(fmt::format("formation (RMS) KLF: {:.3f} m / {:.4f} rad; KRF: {:.3f} m / {:.4f} rad", r.keep_left.ds.rms(),
-                       r.keep_left.dtheta.rms(), r.keep_right.ds.rms(), r.keep_right.dtheta.rms()));
-  rep.line(fmt::format("min separation {:.2f} m; min obstacle clearance {:.2f} m; saturated {:.1f} % of periods",
-                       r.min_separation, r.min_clearance, 100 * r.saturation_share()));
+  rep.line(fmt::format("formation (RMS) KLF: {}; KRF: {}", keeping_text(r.keep_left), keeping_text(r.keep_right)));
+  rep.line(fmt::format("min separation {}{}; min obstacle clearance {}{}; saturated {} of periods",
+                       metres(r.separation.value), r.separation.measured() ? "" : " (fewer than two vehicles)",
+                       metres(r.clearance.value), r.clearance.measured() ? "" : " (no obstacle)",
+                       r.periods ? fmt::format("{:.1f} %", 100 * r.saturation_share()) : std::string("n/a")));
   rep.line(fmt::format("supervisor violations {}; leader's events in L(H): {}; {} events logged", r.violations,
                        r.leader_string_in_spec ? "yes" : "NO", r.events.size()));
+  rep.line(failures.empty() ? std::string("verdict: goal met, every safety bound held")
+                            : fmt::format("verdict: FAILED ({} failure(s)): {}", failures.size(), failures.front().reason));
   rep.line(fmt::format("{:.0f} simulated s per wall s; results in {}", r.simulated_seconds / std::max(r.wall_seconds, 1e-9),
                        out.string()));
   rep.data() = summary;
   rep.data()["out"] = out.string();
   rep.print();
+  if (!failures.empty()) {
+    fmt::print(stderr, "shoal: mission failed: {}{}; results in {}\n", failures.front().reason,
+               failures.size() > 1 ? fmt::format(" (and {} more failure(s), see summary.json)", failures.size() - 1) : "",
+               out.string());
+    throw CLI::RuntimeError(kExitFailed);
+  }
 }
 
 }  // namespace
@@ -144,10 +165,20 @@ void run_command(const RunOptions& o) {
 void add_run_command(CLI::App& app) {
   static RunOptions o;
   auto* c = app.add_subcommand("run", "the hybrid mission of a scenario (default: the paper's Sec. IV scenario)");
-  c->add_option("scenario", o.file, "scenario YAML file (default: the built-in scenarios/paper_sec4.yaml)")
-      ->check(CLI::ExistingFile);
-  c->add_option("--out", o.out, "result folder (default: out/NAME-seedN)");
-  c->add_option("--seed", o.seed, "override the scenario's seed")->each([](const std::string&) { o.seed_given = true; });
+  c->footer(std::string("Exit codes: 0 the area was covered with every safety bound held; 3 the mission failed (goal "
+                        "not reached, two vehicles closer than min_separation, a vehicle inside an obstacle, a "
+                        "supervisor refusal, the leader outside L(H)): results are written and stderr says why; 2 bad "
+                        "input, nothing written; 1 internal error."));
+  c->add_option("scenario", o.file,
+                "scenario YAML file, looked for in the working folder, then the project's folder and the built-in "
+                "copies (default: the built-in scenarios/paper_sec4.yaml)");
+  c->add_option("--out", o.out,
+                "result folder (default: out/NAME-seedN, replacing an earlier shoal result there); an existing "
+                "non-empty path is refused unless it is a shoal result folder and --force is given")
+      ->each([](const std::string&) { o.out_given = true; });
+  c->add_flag("--force", o.force, "replace the --out folder if it holds an earlier shoal result (never anything else)");
+  c->add_option("--seed", o.seed, "override the scenario's seed, a whole number in [0, 2^64 - 1] (default: the scenario's)")
+      ->each([](const std::string&) { o.seed_given = true; });
   c->add_flag("--quiet", o.quiet, "no progress bar");
   c->add_flag("--json", o.json, "print the summary as JSON");
   c->callback([] { run_command(o); });

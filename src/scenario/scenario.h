@@ -122,7 +122,20 @@ struct Scenario {
   Supervisors supervisors;
   double detour_clearance = 5;   // m, > 0: a detour keeps at least this far from the obstacle
   double wait_timeout = 120;     // s, > 0: time in W (waiting for a lost partner) before timeout
+  double min_separation = 3;     // m, > 0: two vehicles closer than this break a safety bound (optional key)
 };
+
+// The reader's limits (docs/scenario.md, "Limits"). Beyond them a value is a
+// mistake, or the run would not fit a workstation's memory or a day.
+inline constexpr double kMaxDuration = 86400;    // s: duration, delays, timeouts, outages
+inline constexpr double kMaxControlPeriod = 10;  // s
+inline constexpr double kMinSubstep = 1e-4;      // s: at most 10^5 RK4 sub-steps per 10 s period
+inline constexpr double kMaxAreaExtent = 10000;  // m: each side of the area's bounding box; obstacle radius
+inline constexpr int kMaxLanes = 500;            // lanes of the lawn-mower pattern
+inline constexpr double kMaxDistance = 1000;     // m: slot distance, sonar range, swath, clearances, margins
+inline constexpr double kMaxLinkRange = 100000;  // m
+inline constexpr double kMaxNoiseScale = 100;    // navigation_noise_scale
+inline constexpr double kMaxStartOffset = 10000; // m: a start's distance outside the area's bounding box
 
 // Degrees <-> radians, the one conversion used by the reader and the writer.
 inline double deg_to_rad(double deg) { return deg * (M_PI / 180.0); }

@@ -147,9 +147,15 @@ double positive(const Ctx& c, const YAML::Node& n, const std::string& path, cons
   if (!(v > 0)) c.fail(n, path, fmt::format("must be > 0{}{}, got {}", *unit ? " " : "", unit, v));
   return v;
 }
-double non_negative(const Ctx& c, const YAML::Node& n, const std::string& path, const char* unit) {
+
+// A number in [lo, hi] (or (lo, hi] when lo_open); the message states the range and unit.
+double within(const Ctx& c, const YAML::Node& n, const std::string& path, double lo, double hi, const char* unit,
+              bool lo_open = false) {
   const double v = number(c, n, path);
-  if (!(v >= 0)) c.fail(n, path, fmt::format("must be >= 0{}{}, got {}", *unit ? " " : "", unit, v));
+  if (!(lo_open ? v > lo : v >= lo) || !(v <= hi)) {
+    c.fail(n, path, fmt::format("must be in {}{:g}, {:g}]{}{}, got {:g}", lo_open ? '(' : '[', lo, hi, *unit ? " " : "",
+                                unit, v));
+  }
   return v;
 }
 
@@ -288,7 +294,7 @@ guidance::Obstacle parse_obstacle(const Ctx& c, const YAML::Node& n, const std::
     const Map m(c, n, path, {"kind", "center", "radius"});
     guidance::Circle o;
     o.center = point(c, m["center"], m.path("center"));
-    o.radius = positive(c, m["radius"], m.path("radius"), "m");
+    o.radius = within(c, m["radius"], m.path("radius"), 0, kMaxAreaExtent, "m", true);
     return o;
   }
   const Map m(c, n, path, {"kind", "vertices"});
@@ -314,6 +320,15 @@ void parse_fleet(const Ctx& c, const YAML::Node& n, const std::string& path, Sce
     const Resolved r = referenced(c, m["vehicle"], m.path("vehicle"), &v.vehicle_file);
     v.params = parse_referenced(c, m["vehicle"], m.path("vehicle"), [&] { return vehicle::parse_params(r.text, r.location); });
     const auto st = numbers(c, m["start"], m.path("start"), 4, "[x, y, heading_deg, speed]");
+    const YAML::Node start = m["start"];
+    if (!(std::abs(st[2]) <= 360)) {
+      c.fail(start[2], m.path("start") + "[2]", fmt::format("heading must be in [-360, 360] degrees, got {:g}", st[2]));
+    }
+    if (!(st[3] >= 0 && st[3] <= v.params.max_speed)) {
+      c.fail(start[3], m.path("start") + "[3]",
+             fmt::format("speed must be in [0, {:g}] m/s (the vehicle's max_speed, {}), got {:g}", v.params.max_speed,
+                         v.vehicle_file, st[3]));
+    }
     v.start.x = st[0];
     v.start.y = st[1];
     v.start.psi = deg_to_rad(st[2]);
@@ -362,6 +377,89 @@ void parse_fleet(const Ctx& c, const YAML::Node& n, const std::string& path, Sce
                            s.fleet[leader].name));
       }
       chain.push_back(j);
+    }
+  }
+}
+
+// --- plausibility ------------------------------------------------------------------
+
+void check_area_extent(const Ctx& c, const YAML::Node& n, const std::string& path, const std::vector<Vec2>& poly) {
+  Vec2 lo = poly.front(), hi = poly.front();
+  for (const auto& p : poly) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vec2 size = hi - lo;
+  if (size.maxCoeff() > kMaxAreaExtent) {
+    c.fail(n, path, fmt::format("the area spans {:g} m x {:g} m; at most {:g} m on each side", size.x(), size.y(),
+                                kMaxAreaExtent));
+  }
+}
+
+// The number of lanes the lawn-mower planner will make (guidance/lawnmower.cpp:
+// the area's width across the lanes over the spacing, rounded up).
+void check_lane_count(const Ctx& c, const YAML::Node& n, const std::string& path, const Area& a) {
+  const Vec2 across(-std::sin(a.lane_heading), std::cos(a.lane_heading));
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& p : a.polygon) {
+    lo = std::min(lo, p.dot(across));
+    hi = std::max(hi, p.dot(across));
+  }
+  const double lanes = std::max(1.0, std::ceil((hi - lo) / a.lane_spacing - 1e-9));
+  if (lanes > kMaxLanes) {
+    c.fail(n, path, fmt::format("{:g} m makes {:.0f} lanes across the area's {:g} m; at most {} (a spacing of at least "
+                                "{:g} m)",
+                                a.lane_spacing, lanes, hi - lo, kMaxLanes, (hi - lo) / kMaxLanes));
+  }
+}
+
+// An obstacle must touch the survey area: one entirely outside it is a typo
+// (a sign, a unit) and would silently change nothing.
+void check_overlaps_area(const Ctx& c, const YAML::Node& n, const std::string& path, const guidance::Obstacle& o,
+                         const std::vector<Vec2>& area) {
+  const std::vector<Vec2> ccw = guidance::checked_convex_polygon(area, "area.polygon");
+  double gap = 0;
+  if (const auto* ci = std::get_if<guidance::Circle>(&o)) {
+    gap = guidance::signed_distance(ccw, ci->center) - ci->radius;
+  } else {
+    const auto& v = std::get<guidance::ConvexPolygon>(o).vertices;
+    gap = INFINITY;
+    for (std::size_t i = 0; i < v.size(); ++i) gap = std::min(gap, guidance::segment_distance(ccw, v[i], v[(i + 1) % v.size()]));
+    // The obstacle may also contain the whole area.
+    if (gap > 0 && guidance::obstacle_distance(o, ccw.front()) < 0) gap = 0;
+  }
+  if (gap > 0) {
+    c.fail(n, path, fmt::format("lies entirely outside the area (its nearest point is {:.2f} m from area.polygon); "
+                                "an obstacle must overlap the survey area",
+                                gap));
+  }
+}
+
+// Starts: near the area, outside every obstacle, and apart by the minimum separation.
+void check_starts(const Ctx& c, const YAML::Node& n, const std::string& path, const Scenario& s) {
+  Vec2 lo = s.area.polygon.front(), hi = lo;
+  for (const auto& p : s.area.polygon) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  for (std::size_t i = 0; i < s.fleet.size(); ++i) {
+    const std::string key = at_index(path, i) + ".start";
+    const YAML::Node at = n[i]["start"];
+    const Vec2 p(s.fleet[i].start.x, s.fleet[i].start.y);
+    const Vec2 out = (lo - p).cwiseMax(p - hi).cwiseMax(Vec2::Zero());
+    if (out.norm() > kMaxStartOffset) {
+      c.fail(at, key, fmt::format("{:.0f} m outside the area's bounding box; at most {:g} m", out.norm(), kMaxStartOffset));
+    }
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+      const double d = guidance::obstacle_distance(s.obstacles[k], p);
+      if (d < 0) c.fail(at, key, fmt::format("inside obstacles[{}] ({:.2f} m from its boundary)", k, -d));
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const double d = (p - Vec2(s.fleet[j].start.x, s.fleet[j].start.y)).norm();
+      if (d < s.min_separation) {
+        c.fail(at, key, fmt::format("{:.2f} m from {} ('{}'), below min_separation = {:g} m", d, at_index(path, j),
+                                    s.fleet[j].name, s.min_separation));
+      }
     }
   }
 }
@@ -516,14 +614,14 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   const Map top(c, root, "",
                 {"name", "seed", "duration", "control_period", "integrator_substep", "area", "obstacles", "current",
                  "formation", "fleet", "gains", "sensors", "link", "supervisors", "detour_clearance", "wait_timeout"},
-                {"link_outages"});
+                {"link_outages", "min_separation"});
   Scenario s;
   s.source = source;
   s.name = string_value(c, top["name"], "name");
   s.seed = whole_number(c, top["seed"], "seed");
-  s.duration = positive(c, top["duration"], "duration", "s");
-  s.control_period = positive(c, top["control_period"], "control_period", "s");
-  s.integrator_substep = positive(c, top["integrator_substep"], "integrator_substep", "s");
+  s.duration = within(c, top["duration"], "duration", 0, kMaxDuration, "s", true);
+  s.control_period = within(c, top["control_period"], "control_period", 0, kMaxControlPeriod, "s", true);
+  s.integrator_substep = within(c, top["integrator_substep"], "integrator_substep", kMinSubstep, kMaxControlPeriod, "s");
   if (s.integrator_substep > s.control_period) {
     c.fail(top["integrator_substep"], "integrator_substep",
            fmt::format("{} s is longer than control_period = {} s (sub-steps divide a period)", s.integrator_substep,
@@ -532,21 +630,26 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   {
     const Map m(c, top["area"], "area", {"polygon", "lane_heading_deg", "first_turn", "lane_spacing"});
     s.area.polygon = polygon(c, m["polygon"], m.path("polygon"));
-    s.area.lane_heading = deg_to_rad(number(c, m["lane_heading_deg"], m.path("lane_heading_deg")));
+    check_area_extent(c, m["polygon"], m.path("polygon"), s.area.polygon);
+    s.area.lane_heading = deg_to_rad(within(c, m["lane_heading_deg"], m.path("lane_heading_deg"), -360, 360, "degrees"));
     s.area.first_turn = word(c, m["first_turn"], m.path("first_turn"), {"left", "right"}) == "left"
                             ? guidance::Side::Left
                             : guidance::Side::Right;
     s.area.lane_spacing = positive(c, m["lane_spacing"], m.path("lane_spacing"), "m");
+    check_lane_count(c, m["lane_spacing"], m.path("lane_spacing"), s.area);
   }
   {
     const YAML::Node& n = top["obstacles"];
     if (!n.IsSequence()) c.fail(n, "obstacles", "expected a list (possibly empty: [])");
-    for (std::size_t i = 0; i < n.size(); ++i) s.obstacles.push_back(parse_obstacle(c, n[i], at_index("obstacles", i)));
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      s.obstacles.push_back(parse_obstacle(c, n[i], at_index("obstacles", i)));
+      check_overlaps_area(c, n[i], at_index("obstacles", i), s.obstacles.back(), s.area.polygon);
+    }
   }
   s.current = parse_current_spec(c, top["current"], "current");
   {
     const Map m(c, top["formation"], "formation", {"slot_distance", "slot_bearing"});
-    s.slot.distance = positive(c, m["slot_distance"], m.path("slot_distance"), "m");
+    s.slot.distance = within(c, m["slot_distance"], m.path("slot_distance"), 0, kMaxDistance, "m", true);
     s.slot.bearing = number(c, m["slot_bearing"], m.path("slot_bearing"));
     if (!(s.slot.bearing > 0 && s.slot.bearing < M_PI / 2)) {
       c.fail(m["slot_bearing"], m.path("slot_bearing"),
@@ -554,7 +657,11 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
                          s.slot.bearing));
     }
   }
+  if (top.has("min_separation")) {
+    s.min_separation = within(c, top["min_separation"], "min_separation", 0, kMaxDistance, "m", true);
+  }
   parse_fleet(c, top["fleet"], "fleet", s);
+  check_starts(c, top["fleet"], "fleet", s);
   {
     const Resolved r = referenced(c, top["gains"], "gains", &s.gains_file);
     s.gains = parse_referenced(c, top["gains"], "gains", [&] { return control::parse_gains(r.text, r.location); });
@@ -569,20 +676,21 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
     {
       const Map r(c, m["sonar"], m.path("sonar"), {"range", "half_fov_deg", "range_noise", "detection_margin"});
       auto& o = s.sensors.sonar;
-      o.range = positive(c, r["range"], r.path("range"), "m");
+      o.range = within(c, r["range"], r.path("range"), 0, kMaxDistance, "m", true);
       const double fov = number(c, r["half_fov_deg"], r.path("half_fov_deg"));
       if (!(fov > 0 && fov <= 180)) c.fail(r["half_fov_deg"], r.path("half_fov_deg"), fmt::format("must be in (0, 180] degrees, got {}", fov));
       o.half_fov = deg_to_rad(fov);
-      o.range_noise = non_negative(c, r["range_noise"], r.path("range_noise"), "m");
-      o.detection_margin = non_negative(c, r["detection_margin"], r.path("detection_margin"), "m");
+      o.range_noise = within(c, r["range_noise"], r.path("range_noise"), 0, kMaxDistance, "m");
+      o.detection_margin = within(c, r["detection_margin"], r.path("detection_margin"), 0, kMaxDistance, "m");
     }
-    s.sensors.navigation_noise_scale = non_negative(c, m["navigation_noise_scale"], m.path("navigation_noise_scale"), "");
-    s.sensors.swath_width = positive(c, m["swath_width"], m.path("swath_width"), "m");
+    s.sensors.navigation_noise_scale =
+        within(c, m["navigation_noise_scale"], m.path("navigation_noise_scale"), 0, kMaxNoiseScale, "");
+    s.sensors.swath_width = within(c, m["swath_width"], m.path("swath_width"), 0, kMaxDistance, "m", true);
   }
   {
     const Map m(c, top["link"], "link", {"range", "delay", "loss_rate"});
-    s.link.range = positive(c, m["range"], m.path("range"), "m");
-    s.link.delay = non_negative(c, m["delay"], m.path("delay"), "s");
+    s.link.range = within(c, m["range"], m.path("range"), 0, kMaxLinkRange, "m", true);
+    s.link.delay = within(c, m["delay"], m.path("delay"), 0, kMaxDuration, "s");
     s.link.loss_rate = number(c, m["loss_rate"], m.path("loss_rate"));
     if (!(s.link.loss_rate >= 0 && s.link.loss_rate <= 1)) {
       c.fail(m["loss_rate"], m.path("loss_rate"), fmt::format("must be a probability in [0, 1], got {}", s.link.loss_rate));
@@ -599,8 +707,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
       if (std::none_of(s.fleet.begin(), s.fleet.end(), [&](const VehicleSpec& v) { return v.name == o.vehicle; })) {
         c.fail(m["vehicle"], m.path("vehicle"), fmt::format("unknown vehicle '{}'", o.vehicle));
       }
-      o.from = non_negative(c, m["from"], m.path("from"), "s");
-      o.to = number(c, m["to"], m.path("to"));
+      o.from = within(c, m["from"], m.path("from"), 0, kMaxDuration, "s");
+      o.to = within(c, m["to"], m.path("to"), 0, kMaxDuration, "s");
       if (!(o.to > o.from)) c.fail(m["to"], m.path("to"), fmt::format("must be later than from = {} s, got {}", o.from, o.to));
       s.link_outages.push_back(std::move(o));
     }
@@ -613,8 +721,8 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
       slot->model = parse_model(c, m[key], m.path(key), *slot);
     }
   }
-  s.detour_clearance = positive(c, top["detour_clearance"], "detour_clearance", "m");
-  s.wait_timeout = positive(c, top["wait_timeout"], "wait_timeout", "s");
+  s.detour_clearance = within(c, top["detour_clearance"], "detour_clearance", 0, kMaxDistance, "m", true);
+  s.wait_timeout = within(c, top["wait_timeout"], "wait_timeout", 0, kMaxDuration, "s", true);
   return s;
 }
 
@@ -720,6 +828,7 @@ std::string write_scenario(const Scenario& s) {
   }
   line("detour_clearance: " + num(s.detour_clearance) + "  # m");
   line("wait_timeout: " + num(s.wait_timeout) + "  # s");
+  line("min_separation: " + num(s.min_separation) + "  # m");
   return o;
 }
 
@@ -855,6 +964,7 @@ std::vector<std::string> differences(const Scenario& a, const Scenario& b) {
   }
   cmp("detour_clearance", a.detour_clearance, b.detour_clearance);
   cmp("wait_timeout", a.wait_timeout, b.wait_timeout);
+  cmp("min_separation", a.min_separation, b.min_separation);
   return d;
 }
 

@@ -109,6 +109,12 @@ struct Auv {
   Mode mode() const { return mode_of(sup->plant_state_name()); }
 };
 
+// Keeps the least distance seen, and the first time it went below `bound`.
+void note_closest(Closest& c, double d, double bound, double t, int a, int b) {
+  if (d < c.value) c = {d, t, a, b, c.first_breach};
+  if (d < bound && c.first_breach < 0) c.first_breach = t;
+}
+
 class Executive {
  public:
   explicit Executive(const MissionSetup& s) : s_(s), noise_(s.seed), sensor_noise_(s.seed ^ 0x5eed5eedULL),
@@ -215,13 +221,19 @@ bool Executive::fire(Auv& a, const std::string& event, double t, const std::stri
   if (fr != mission::FireResult::Fired) {
     rec.after = rec.before;
     rec.note = fmt::format("REFUSED ({}){}", mission::to_string(fr), note.empty() ? "" : ": " + note);
-    ++r_.violations;
+    if (r_.violations++ == 0) {
+      r_.first_violation_time = t;
+      r_.first_violation_vehicle = a.index;
+    }
     r_.events.push_back(std::move(rec));
     return false;
   }
   rec.after = a.sup->state_name();
   if (a.sup->plant_state_name() != mode_before) ++r_.mode_switches[a.index];
-  if (a.index == 0) r_.leader_string.push_back(event);
+  if (a.index == 0) {
+    r_.leader_string.push_back(event);
+    r_.leader_string_times.push_back(t);
+  }
   r_.events.push_back(std::move(rec));
   return true;
 }
@@ -452,6 +464,7 @@ void Executive::world_events(Auv& a, double t) {
         finished_ = true;
         r_.completed = true;
         r_.outcome = "area covered";
+        r_.outcome_kind = Outcome::AreaCovered;
         return;
       }
       fire(a, "BR", t, fmt::format("end of lane {}", a.lane));
@@ -538,6 +551,7 @@ void Executive::decide(Auv& a, double t) {
       if (side.empty()) {
         finished_ = true;
         r_.outcome = fmt::format("no feasible detour around obstacle {} at t = {:.1f} s: the leader stops", a.obstacle, t);
+        r_.outcome_kind = Outcome::NoFeasibleDetour;
         return;
       }
       if (enabled(side.c_str()) && fire(a, side, t, fmt::format("bypass on the {} (obstacle centre on the other side)",
@@ -717,19 +731,23 @@ MissionResult Executive::run() {
         const double wt = noise_.uniform(0.003 * s_.noise_scale);
         a.keeper->observe(rp.s + ws, rp.theta + wt);
       }
+      const double t_sub = (double(k) + double(nu + 1) / mu) * h;
       for (std::size_t i = 0; i < n; ++i) {
         for (std::size_t j = i + 1; j < n; ++j) {
-          r_.min_separation =
-              std::min(r_.min_separation, std::hypot(auv_[i].x.x - auv_[j].x.x, auv_[i].x.y - auv_[j].x.y));
+          const double d = std::hypot(auv_[i].x.x - auv_[j].x.x, auv_[i].x.y - auv_[j].x.y);
+          note_closest(r_.separation, d, s_.min_separation, t_sub, int(i), int(j));
         }
-        for (const auto& o : s_.obstacles) {
-          r_.min_clearance = std::min(r_.min_clearance, guidance::obstacle_distance(o, Vec2(auv_[i].x.x, auv_[i].x.y)));
+        for (std::size_t o = 0; o < s_.obstacles.size(); ++o) {
+          const double d = guidance::obstacle_distance(s_.obstacles[o], Vec2(auv_[i].x.x, auv_[i].x.y));
+          note_closest(r_.clearance, d, 0.0, t_sub, int(i), int(o));
         }
       }
     }
   }
   r_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r_.simulated_seconds = double(k) * h;
+  r_.min_separation = r_.separation.value;
+  r_.min_clearance = r_.clearance.value;
   r_.mission_time = r_.simulated_seconds;
   if (r_.outcome.empty()) r_.outcome = "duration reached before the area was covered";
   // The leader's event string against its specification H (events outside
@@ -737,12 +755,12 @@ MissionResult Executive::run() {
   const des::Automaton& H = s_.leader_spec;
   des::StateId q = H.initial();
   bool in = q != des::kNoState;
-  for (const std::string& e : r_.leader_string) {
-    if (!in) break;
-    const auto id = H.events().find(e);
+  for (std::size_t i = 0; i < r_.leader_string.size() && in; ++i) {
+    const auto id = H.events().find(r_.leader_string[i]);
     if (!id) continue;
     q = H.successor(q, *id);
     in = q != des::kNoState;
+    if (!in) r_.leader_string_leaves_at = static_cast<int>(i);
   }
   r_.leader_string_in_spec = in;
   return r_;

@@ -16,7 +16,9 @@
 // A controllable event phi(x) disables is never fired; every attempt the
 // executive makes that a supervisor refuses is logged and counted as a
 // violation (there should be none).
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <functional>
 #include <string>
 #include <vector>
@@ -61,6 +63,7 @@ struct MissionSetup {
   };
   std::vector<Outage> outages;   // a vehicle's link is down in [from, to)
   double wait_timeout = 120;     // s in W before timeout
+  double min_separation = 3;     // m: two vehicles closer than this break a safety bound
   // Called now and then with the share of `duration` simulated (progress bar).
   std::function<void(double)> progress;
   des::Automaton leader_plant, leader_spec, follower_plant, follower_spec;
@@ -86,6 +89,21 @@ struct ErrorWindow {
   ErrorStats ds, dtheta;
 };
 
+// The least value a distance took over the run, when and between whom, and
+// when it first went below its bound (a: a vehicle; b: the other vehicle, or
+// the obstacle's index for clearance). value is +inf when nothing was measured
+// (one vehicle, no obstacle, no period run).
+struct Closest {
+  double value = std::numeric_limits<double>::infinity();
+  double time = 0;
+  int a = -1, b = -1;
+  double first_breach = -1;  // s; -1: the bound held throughout
+  bool measured() const { return std::isfinite(value); }
+};
+
+// How the mission ended. Only AreaCovered is its goal.
+enum class Outcome { AreaCovered, NoFeasibleDetour, DurationReached };
+
 struct MissionResult {
   std::vector<std::string> names;
   std::vector<EventRecord> events;
@@ -95,14 +113,24 @@ struct MissionResult {
   double h = 0.2;
   double mission_time = 0;
   std::string outcome;             // "area covered", "no feasible detour ...", "duration reached"
+  Outcome outcome_kind = Outcome::DurationReached;
   bool completed = false;
   ErrorWindow keep_left, keep_right, avoid;  // formation errors per keeping mode (OFA: distance only)
-  double min_separation = 1e300, min_clearance = 1e300;
+  // Least distance between two vehicles (bound: MissionSetup::min_separation)
+  // and to an obstacle's boundary (bound: 0, negative inside); the doubles
+  // are the same values, kept for the callers that need only them.
+  Closest separation, clearance;
+  double min_separation = std::numeric_limits<double>::infinity();
+  double min_clearance = std::numeric_limits<double>::infinity();
   std::uint64_t periods = 0, saturated = 0;
   std::vector<int> mode_switches;  // per vehicle
   int violations = 0;
+  double first_violation_time = -1;  // s, -1: none
+  int first_violation_vehicle = -1;
   bool leader_string_in_spec = false;
   std::vector<std::string> leader_string;
+  std::vector<double> leader_string_times;  // s, one per event of leader_string
+  int leader_string_leaves_at = -1;         // index of the first event outside L(H); -1: none
   std::vector<guidance::Vec2> planned_path;  // the lawn-mower, sampled every 2 m
   double simulated_seconds = 0, wall_seconds = 0;
   double saturation_share() const { return periods ? double(saturated) / double(periods) : 0; }

@@ -12,8 +12,18 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
+nlohmann::ordered_json or_null(std::optional<double> v) { return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(); }
+
 nlohmann::ordered_json stats(const ErrorStats& e) {
+  if (e.n == 0) return {{"rms", nullptr}, {"max_abs", nullptr}, {"samples", 0}};
   return {{"rms", e.rms()}, {"max_abs", e.max_abs}, {"samples", e.n}};
+}
+
+nlohmann::ordered_json closest_json(const Closest& c, const MissionResult& r, const char* b_key, bool b_is_vehicle) {
+  if (!c.measured()) return {{"value_m", nullptr}, {"time_s", nullptr}, {"vehicle", nullptr}, {b_key, nullptr}};
+  nlohmann::ordered_json b = b_is_vehicle ? nlohmann::ordered_json(r.names[c.b]) : nlohmann::ordered_json(c.b);
+  return {{"value_m", c.value}, {"time_s", c.time}, {"vehicle", r.names[c.a]}, {b_key, b},
+          {"first_breach_s", c.first_breach < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(c.first_breach)}};
 }
 }  // namespace
 
@@ -39,18 +49,67 @@ std::string events_csv(const MissionResult& r) {
   return out;
 }
 
-nlohmann::ordered_json summary_json(const MissionResult& r, const nlohmann::ordered_json& extra) {
+std::vector<Failure> mission_failures(const MissionResult& r, double min_separation) {
+  std::vector<Failure> out;
+  if (r.outcome_kind != Outcome::AreaCovered) {
+    out.push_back({"goal_not_reached", r.mission_time, {r.names.empty() ? std::string() : r.names[0]}, std::nullopt,
+                   fmt::format("the area was not covered: {}", r.outcome)});
+  }
+  if (r.separation.measured() && r.separation.first_breach >= 0) {
+    const Closest& c = r.separation;
+    out.push_back({"separation", c.first_breach, {r.names[c.a], r.names[c.b]}, c.value,
+                   fmt::format("{} and {} came {:.2f} m apart at t = {:.1f} s (minimum separation {:g} m, first broken "
+                               "at t = {:.1f} s)",
+                               r.names[c.a], r.names[c.b], c.value, c.time, min_separation, c.first_breach)});
+  }
+  if (r.clearance.measured() && r.clearance.first_breach >= 0) {
+    const Closest& c = r.clearance;
+    out.push_back({"clearance", c.first_breach, {r.names[c.a]}, c.value,
+                   fmt::format("{} entered obstacle {} ({:.2f} m inside at t = {:.1f} s, first at t = {:.1f} s)",
+                               r.names[c.a], c.b, -c.value, c.time, c.first_breach)});
+  }
+  if (r.violations > 0) {
+    const std::string who = r.first_violation_vehicle >= 0 ? r.names[r.first_violation_vehicle] : std::string();
+    out.push_back({"supervisor_refusal", r.first_violation_time, {who}, double(r.violations),
+                   fmt::format("the supervisors refused {} event(s) the executive tried, first {}'s at t = {:.1f} s",
+                               r.violations, who, r.first_violation_time)});
+  }
+  if (!r.leader_string_in_spec) {
+    const int i = r.leader_string_leaves_at;
+    std::optional<double> t;
+    if (i >= 0 && i < static_cast<int>(r.leader_string_times.size())) t = r.leader_string_times[i];
+    out.push_back({"outside_specification", t, {r.names.empty() ? std::string() : r.names[0]}, std::nullopt,
+                   i >= 0 ? fmt::format("the leader's event string leaves L(H) at event {} ('{}', t = {:.1f} s)", i + 1,
+                                        r.leader_string[i], t.value_or(0))
+                          : std::string("the leader's event string is not in L(H)")}); 
+  }
+  return out;
+}
+
+nlohmann::ordered_json failure_json(const Failure& f) {
+  return {{"kind", f.kind}, {"time", or_null(f.time)}, {"vehicles", f.vehicles}, {"value", or_null(f.value)},
+          {"reason", f.reason}};
+}
+
+nlohmann::ordered_json summary_json(const MissionResult& r, const std::vector<Failure>& failures,
+                                    const nlohmann::ordered_json& extra) {
   nlohmann::ordered_json j;
   j["outcome"] = r.outcome;
   j["completed"] = r.completed;
+  j["goal_met"] = failures.empty();
+  nlohmann::ordered_json fj = nlohmann::ordered_json::array();
+  for (const Failure& f : failures) fj.push_back(failure_json(f));
+  j["failures"] = fj;
   j["mission_time_s"] = r.mission_time;
   j["formation_errors"] = {
       {"KLF", {{"distance", stats(r.keep_left.ds)}, {"bearing", stats(r.keep_left.dtheta)}}},
       {"KRF", {{"distance", stats(r.keep_right.ds)}, {"bearing", stats(r.keep_right.dtheta)}}},
       {"OFA", {{"distance", stats(r.avoid.ds)}}}};
-  j["min_vehicle_separation_m"] = r.min_separation;
-  j["min_obstacle_clearance_m"] = r.min_clearance;
-  j["saturation_share"] = r.saturation_share();
+  j["min_vehicle_separation_m"] = r.separation.measured() ? nlohmann::ordered_json(r.separation.value) : nlohmann::ordered_json();
+  j["min_obstacle_clearance_m"] = r.clearance.measured() ? nlohmann::ordered_json(r.clearance.value) : nlohmann::ordered_json();
+  j["closest_vehicles"] = closest_json(r.separation, r, "other", true);
+  j["closest_obstacle"] = closest_json(r.clearance, r, "obstacle", false);
+  j["saturation_share"] = r.periods ? nlohmann::ordered_json(r.saturation_share()) : nlohmann::ordered_json();
   nlohmann::ordered_json switches = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < r.names.size(); ++i) switches[r.names[i]] = r.mode_switches[i];
   j["mode_switches"] = switches;

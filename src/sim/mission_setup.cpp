@@ -25,6 +25,7 @@ MissionSetup mission_setup(const scenario::Scenario& s) {
   m.noise_scale = s.sensors.navigation_noise_scale;
   m.link = {s.link.range, s.link.delay, s.link.loss_rate};
   m.wait_timeout = s.wait_timeout;
+  m.min_separation = s.min_separation;
   m.leader_plant = s.supervisors.leader_plant.model;
   m.leader_spec = s.supervisors.leader_spec.model;
   m.follower_plant = s.supervisors.follower_plant.model;

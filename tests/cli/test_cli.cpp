@@ -130,6 +130,7 @@ TEST(CliRun, DefaultMissionWritesTheResultFolder) {
   EXPECT_NE(summary.find("\"leader_string_in_spec\": true"), std::string::npos);
   EXPECT_NE(summary.find("\"covered_share\""), std::string::npos);
   // The echoed scenario runs again to the same outcome.
+  fs::remove_all(scratch("run_echo"));
   Outcome again = run("run --quiet --json " + (out / "scenario.yaml").string() + " --out " + scratch("run_echo").string());
   ASSERT_EQ(again.code, 0) << again.err;
   EXPECT_NE(again.out.find("\"outcome\": \"area covered\""), std::string::npos);

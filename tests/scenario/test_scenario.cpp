@@ -205,7 +205,7 @@ fleet:
     leader: f_3
   - name: f_3
     vehicle: models/vehicles/paper_auv.yaml
-    start: [5, 6, 7, 1]
+    start: [7, 8, 7, 1]
     role: follower
     leader: lead-1
 gains: models/gains/hand_tuned.yaml
@@ -467,13 +467,13 @@ TEST(Scenario, BadInputNamesFileLineAndKeyPath) {
       {"wrong word", "first_turn: left", "first_turn: up", "first_turn", "area.first_turn: expected left | right"},
       {"hex is not a number", "lane_spacing: 40", "lane_spacing: 0x28", "lane_spacing",
        "area.lane_spacing: expected a number, got '0x28'"},
-      {"duration <= 0", "duration: 3000", "duration: 0", "duration", "duration: must be > 0 s, got 0"},
-      {"h <= 0", "control_period: 0.2", "control_period: -0.2", "control_period", "control_period: must be > 0 s"},
+      {"duration <= 0", "duration: 3000", "duration: 0", "duration", "duration: must be in (0, 86400] s, got 0"},
+      {"h <= 0", "control_period: 0.2", "control_period: -0.2", "control_period", "control_period: must be in (0, 10] s"},
       {"substep > h", "integrator_substep: 0.02", "integrator_substep: 0.5", "integrator_substep",
        "integrator_substep: 0.5 s is longer than control_period"},
       {"h differs from the gains'", "control_period: 0.2", "control_period: 0.1", "control_period",
        "control_period: 0.1 s differs from h = 0.2 s"},
-      {"negative radius", "radius: 10}", "radius: -1}", "radius", "obstacles[0].radius: must be > 0 m, got -1"},
+      {"negative radius", "radius: 10}", "radius: -1}", "radius", "obstacles[0].radius: must be in (0, 10000] m, got -1"},
       {"loss rate above 1", "loss_rate: 0}", "loss_rate: 1.5}", "loss_rate", "link.loss_rate: must be a probability"},
       {"negative loss rate", "loss_rate: 0}", "loss_rate: -0.1}", "loss_rate", "link.loss_rate: must be a probability"},
       {"non-convex area", "[[0, 0], [400, 0], [400, 240], [0, 240]]",
@@ -487,7 +487,7 @@ TEST(Scenario, BadInputNamesFileLineAndKeyPath) {
       {"field of view out of range", "half_fov_deg: 60", "half_fov_deg: 270", "half_fov_deg",
        "sensors.sonar.half_fov_deg: must be in (0, 180]"},
       {"negative noise", "range_noise: 0.5", "range_noise: -0.5", "range_noise",
-       "sensors.sonar.range_noise: must be >= 0 m"},
+       "sensors.sonar.range_noise: must be in [0, 1000] m"},
       {"outage ends before it starts", "to: 360}", "to: 200}", "to: 200", "link_outages[0].to: must be later"},
       {"outage of an unknown vehicle", "vehicle: AUV2, from", "vehicle: AUV7, from", "AUV7",
        "link_outages[0].vehicle: unknown vehicle 'AUV7'"},
@@ -508,7 +508,7 @@ TEST(Scenario, BadInputNamesFileLineAndKeyPath) {
       {"bad model extension", "follower_spec: models/des/follower_spec.yaml", "follower_spec: models/des/follower_spec.txt",
        "follower_spec", "supervisors.follower_spec: 'models/des/follower_spec.txt': unknown model file extension"},
       {"bad current", "current: {kind: none}", "current: {kind: uniform}", "current", "current: missing key 'velocity'"},
-      {"wait_timeout <= 0", "wait_timeout: 120", "wait_timeout: 0", "wait_timeout", "wait_timeout: must be > 0 s"},
+      {"wait_timeout <= 0", "wait_timeout: 120", "wait_timeout: 0", "wait_timeout", "wait_timeout: must be in (0, 86400] s"},
       {"YAML syntax", "seed: 1\n", "seed: [1\n", "seed: [1", "YAML syntax error"},
   };
   for (const Bad& b : cases) {
