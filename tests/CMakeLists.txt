@@ -20,7 +20,7 @@ add_executable(shoal_des_tests
 target_link_libraries(shoal_des_tests PRIVATE shoal_des shoal_test_support GTest::gtest_main)
 gtest_discover_tests(shoal_des_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(shoal_cli_tests cli/test_cli.cpp cli/test_vehicle_cli.cpp cli/test_design_cli.cpp)
+add_executable(shoal_cli_tests cli/test_cli.cpp cli/test_vehicle_cli.cpp cli/test_design_cli.cpp cli/test_run_cli.cpp)
 target_link_libraries(shoal_cli_tests PRIVATE shoal_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(shoal_cli_tests PRIVATE SHOAL_EXE="$<TARGET_FILE:shoal>")
 add_dependencies(shoal_cli_tests shoal)

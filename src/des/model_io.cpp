@@ -85,6 +85,13 @@ std::string render(const Automaton& a, Format f) {
 void write_file_atomically(const std::string& path, const std::string& content) {
   namespace fs = std::filesystem;
   const fs::path target(path);
+  if (path.empty()) throw InputError("", 0, "empty output path");
+  // An output file replaces a file; never a folder, a device or a link.
+  std::error_code st_ec;
+  const fs::file_status st = fs::symlink_status(target, st_ec);
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    throw InputError(path, 0, "exists and is not a regular file (a folder, device or link); not replaced");
+  }
   const fs::path tmp = target.parent_path() / (".tmp." + target.filename().string() + ".shoal");
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

@@ -23,7 +23,8 @@ Automaton read_automaton(const std::string& path);
 
 std::string render(const Automaton& a, Format f);  // Supremica output is not supported
 // Writes through a temporary file in the same folder and renames it, so the
-// target is either the complete new file or untouched.
+// target is either the complete new file or untouched. An existing target
+// that is not a regular file (a folder, a device, a link) is refused.
 void write_file_atomically(const std::string& path, const std::string& content);
 
 std::string read_text_file(const std::string& path);  // InputError if unreadable
