@@ -1,6 +1,7 @@
-// shoal: one executable, subcommands per module. Exit codes: 0 success,
-// 2 bad input (one message on stderr naming file, line or key), 1 internal
-// error or a check that did not pass (`shoal design check|verify`).
+// shoal: one executable, subcommands per module. Exit codes (cli/exit_codes.h):
+// 0 success, 3 the command ran and its result is negative (a failed mission,
+// a certificate that does not hold), 2 bad input (one message on stderr naming
+// file, line or key; nothing written), 1 internal error.
 #include <cstdio>
 #include <exception>
 
@@ -8,11 +9,13 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "cli/exit_codes.h"
 #include "des/input_error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"shoal: hybrid control of multi-AUV survey missions"};
   app.require_subcommand(1);
+  app.footer(shoal::cli::kExitCodesHelp);
   app.set_version_flag("--version", "shoal 0.1.0");
   shoal::cli::add_des_commands(app);
   shoal::cli::add_motion_commands(app);
