@@ -145,6 +145,14 @@ void run_command(const RunOptions& o) {
                        r.periods ? fmt::format("{:.1f} %", 100 * r.saturation_share()) : std::string("n/a")));
   rep.line(fmt::format("supervisor violations {}; leader's events in L(H): {}; {} events logged", r.violations,
                        r.leader_string_in_spec ? "yes" : "NO", r.events.size()));
+  std::string live;
+  for (std::size_t i = 0; i < r.final_states.size(); ++i) {
+    const auto& f = r.final_states[i];
+    live += fmt::format("{}{} {} ({})", i ? "; " : "", r.names[i], f.state,
+                        f.marked ? std::string("marked")
+                                 : fmt::format("{} event(s) from a marked state", f.events_to_marked));
+  }
+  rep.line("supervisors ended in: " + live);
   rep.line(failures.empty() ? std::string("verdict: goal met, every safety bound held")
                             : fmt::format("verdict: FAILED ({} failure(s)): {}", failures.size(), failures.front().reason));
   rep.line(fmt::format("{:.0f} simulated s per wall s; results in {}", r.simulated_seconds / std::max(r.wall_seconds, 1e-9),

@@ -14,8 +14,10 @@ Supervisor::Supervisor(const des::SynthesisResult& r, std::string name) : name_(
   const std::size_t n = r.product_of.size(), E = events_.size();
   next_.assign(n * E, des::kNoState);
   plant_possible_.assign(n * E, 0);
+  marked_.assign(n, 0);
   for (std::size_t x = 0; x < n; ++x) {
     const des::StateId p = r.product_of[x];
+    marked_[x] = g.marked(p) ? 1 : 0;
     state_names_.push_back(des::product_state_name(g, p));
     plant_names_.push_back(des::product_state_name(g, p, g.num_plants()));
     for (des::EventId e : des::plant_enabled_events(g, p)) plant_possible_[x * E + e] = 1;
@@ -24,6 +26,29 @@ Supervisor::Supervisor(const des::SynthesisResult& r, std::string name) : name_(
     for (std::size_t i = 0; i < ev.size(); ++i) {
       const des::StateId t = r.supervisor_of[tg[i]];
       if (t != des::kNoState) next_[x * E + ev[i]] = t;
+    }
+  }
+  // Backward breadth-first search from the marked states.
+  std::vector<std::vector<des::StateId>> pred(n);
+  for (std::size_t x = 0; x < n; ++x) {
+    for (std::size_t e = 0; e < E; ++e) {
+      const des::StateId t = next_[x * E + e];
+      if (t != des::kNoState) pred[t].push_back(static_cast<des::StateId>(x));
+    }
+  }
+  to_marked_.assign(n, kUnreachable);
+  std::vector<des::StateId> queue;
+  for (std::size_t x = 0; x < n; ++x) {
+    if (marked_[x]) {
+      to_marked_[x] = 0;
+      queue.push_back(static_cast<des::StateId>(x));
+    }
+  }
+  for (std::size_t i = 0; i < queue.size(); ++i) {
+    for (des::StateId p : pred[queue[i]]) {
+      if (to_marked_[p] != kUnreachable) continue;
+      to_marked_[p] = to_marked_[queue[i]] + 1;
+      queue.push_back(p);
     }
   }
 }

@@ -42,6 +42,15 @@ class Supervisor {
   FireResult fire(const std::string& event);
   void reset() { state_ = 0; }
 
+  // Liveness: whether a state is marked (a task of the mission completed),
+  // and the fewest events from it to a marked state (kUnreachable if none;
+  // the supervisor is nonblocking, so every reachable state has one).
+  static constexpr int kUnreachable = -1;
+  bool marked(des::StateId x) const { return marked_[x] != 0; }
+  bool marked() const { return marked(state_); }
+  int events_to_marked(des::StateId x) const { return to_marked_[x]; }
+  int events_to_marked() const { return events_to_marked(state_); }
+
  private:
   std::size_t index(des::EventId e) const { return std::size_t(state_) * events_.size() + e; }
   des::StateId target(des::EventId e) const { return next_[index(e)]; }
@@ -51,6 +60,8 @@ class Supervisor {
   std::vector<std::string> state_names_, plant_names_;
   std::vector<des::StateId> next_;            // states x events: successor or kNoState
   std::vector<std::uint8_t> plant_possible_;  // states x events
+  std::vector<std::uint8_t> marked_;          // per state
+  std::vector<int> to_marked_;                // per state: shortest distance to a marked state
   des::StateId state_ = 0;
 };
 

@@ -1,6 +1,7 @@
 #include "sim/mission.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <limits>
 #include <cmath>
@@ -47,6 +48,78 @@ Mode mode_of(const std::string& plant_state) {
     if (plant_state == name) return m;
   }
   return Mode::Unknown;
+}
+
+// The events the executive fires or reads, bound once at start-up to the
+// ids of one role's supervisor (kNoEvent: the role does not use it), so the
+// per-period loop compares ids, never strings.
+struct BoundEvents {
+  des::EventId OD = des::kNoEvent, FSD = des::kNoEvent, BR = des::kNoEvent, LOA = des::kNoEvent,
+               ROA = des::kNoEvent, MFL = des::kNoEvent, MFR = des::kNoEvent, ML = des::kNoEvent, MR = des::kNoEvent,
+               LL = des::kNoEvent, LF = des::kNoEvent, timeout = des::kNoEvent;
+  // The messages of the link (mission::MessageShadow::MFL..MR) as events.
+  std::array<des::EventId, 4> message{};
+};
+
+// An event the executive needs: its id, or an input error naming the model
+// and what the executive uses it for.
+des::EventId need_event(const mission::Supervisor& sup, const char* event, const des::Automaton& plant,
+                        const char* role, const char* use) {
+  if (const auto e = sup.events().find(event)) return *e;
+  throw InputError(plant.source(), 0,
+                   fmt::format("the {} models (plant {} and its specification) have no event '{}', which the mission "
+                               "executive {}",
+                               role, plant.name(), event, use));
+}
+
+BoundEvents bind_leader_events(const mission::Supervisor& sup, const des::Automaton& plant) {
+  BoundEvents b;
+  const char* r = "leader";
+  b.OD = need_event(sup, "OD", plant, r, "fires when the sonar sees an obstacle close to the lane ahead");
+  b.FSD = need_event(sup, "FSD", plant, r, "fires when a detour has rejoined the lane");
+  b.BR = need_event(sup, "BR", plant, r, "fires at the end of each lane");
+  b.LOA = need_event(sup, "LOA", plant, r, "fires to bypass an obstacle on the left");
+  b.ROA = need_event(sup, "ROA", plant, r, "fires to bypass an obstacle on the right");
+  b.MFL = need_event(sup, "MFL", plant, r, "fires and sends to make the left formation");
+  b.MFR = need_event(sup, "MFR", plant, r, "fires and sends to make the right formation");
+  b.ML = need_event(sup, "ML", plant, r, "fires and sends to gather for the left formation");
+  b.MR = need_event(sup, "MR", plant, r, "fires and sends to gather for the right formation");
+  b.message = {b.MFL, b.MFR, b.ML, b.MR};
+  return b;
+}
+
+BoundEvents bind_follower_events(const mission::Supervisor& sup, const des::Automaton& plant) {
+  BoundEvents b;
+  const char* r = "follower";
+  b.OD = need_event(sup, "OD", plant, r, "fires when a follower's sonar sees an obstacle on its course");
+  b.FSD = need_event(sup, "FSD", plant, r, "fires when a follower's detour is done");
+  b.BR = need_event(sup, "BR", plant, r, "fires when a follower passes the end of the lane");
+  b.LL = need_event(sup, "LL", plant, r, "fires when a follower loses acoustic contact with its leader");
+  b.LF = need_event(sup, "LF", plant, r, "fires when a follower regains acoustic contact");
+  b.MFL = need_event(sup, "MFL", plant, r, "fires on the message 'make the left formation'");
+  b.MFR = need_event(sup, "MFR", plant, r, "fires on the message 'make the right formation'");
+  b.ML = need_event(sup, "ML", plant, r, "fires on the message 'gather for the left formation'");
+  b.MR = need_event(sup, "MR", plant, r, "fires on the message 'gather for the right formation'");
+  b.timeout = need_event(sup, "timeout", plant, r, "fires when a follower has waited too long for its leader");
+  b.message = {b.MFL, b.MFR, b.ML, b.MR};
+  return b;
+}
+
+// The mode of every supervisor state, from its plant state's name; a plant
+// state the executive has no law for is an input error.
+std::vector<Mode> bind_modes(const mission::Supervisor& sup, const des::Automaton& plant, const char* role) {
+  std::vector<Mode> out;
+  for (des::StateId x = 0; x < sup.num_states(); ++x) {
+    const Mode m = mode_of(sup.plant_state_name(x));
+    if (m == Mode::Unknown) {
+      throw InputError(plant.source(), 0,
+                       fmt::format("the {} plant {} has the state '{}', which is not a mode the mission executive "
+                                   "drives (G, PFL, PFR, PC, OA, W, S, KLF, KRF, OFA)",
+                                   role, plant.name(), sup.plant_state_name(x)));
+    }
+    out.push_back(m);
+  }
+  return out;
 }
 
 // The start-up check: K must be controllable and nonblocking, so that the
@@ -103,10 +176,13 @@ struct Auv {
   int lane = 0;                            // lane of the lawn-mower (leader), or the border count (follower)
   bool in_contact = true;
   double wait_since = -1;
-  std::string bypass;                      // leader: the side event planned at OD ("" if none is feasible)
   bool after_fsd = false;
   bool done = false;
-  Mode mode() const { return mode_of(sup->plant_state_name()); }
+  const BoundEvents* ev = nullptr;         // its role's event ids
+  const std::vector<Mode>* modes = nullptr;  // its role's supervisor state -> mode
+  // The leader's bypass options planned at OD, left and right (empty: not feasible).
+  std::array<std::optional<guidance::Detour>, 2> bypass_options;
+  Mode mode() const { return (*modes)[sup->state()]; }
 };
 
 // Keeps the least distance seen, and the first time it went below `bound`.
@@ -124,9 +200,11 @@ class Executive {
 
  private:
   void setup();
-  bool fire(Auv& a, const std::string& event, double t, const std::string& note);
+  bool fire(Auv& a, des::EventId event, double t, const std::string& note);
+  void stop_no_way(const Auv& a, double t, const std::string& what);
   void send(Auv& from, Downstream& to, mission::MessageShadow::Event event, double t);
-  void send_all(Auv& from, const std::string& event, double t);
+  void send_all(Auv& from, mission::MessageShadow::Event event, double t);
+  void tell_followers_side(Auv& a, bool right, double t);
   void drive_followers(Auv& a, double t);
   void world_events(Auv& a, double t);
   void decide(Auv& a, double t);
@@ -139,7 +217,7 @@ class Executive {
   bool plan_own_detour(Auv& a, int obstacle, double t);
   enum class DetourPlan { Left, Right, NotNeeded, Infeasible };
   DetourPlan plan_detour_for(Auv& a, const guidance::Path& lane, double s_from, int o, double max_offset, double t);
-  bool plan_leader_detour(Auv& a, double t, std::string& side_event);
+  bool plan_leader_detour(Auv& a, double t);
   bool followers_ready(bool right) const;
   bool gathered(const Auv& f, bool right) const;
   vehicle::State group_reference() const;
@@ -155,6 +233,8 @@ class Executive {
   std::vector<Auv> auv_;
   MissionResult r_;
   std::unique_ptr<des::SynthesisResult> leader_syn_, follower_syn_;
+  BoundEvents leader_ev_, follower_ev_;
+  std::vector<Mode> leader_modes_, follower_modes_;
   bool finished_ = false;
   vehicle::State reference_;  // group_reference() of the current period
 };
@@ -192,6 +272,16 @@ void Executive::setup() {
       auv_[v.leader].downstream.push_back({a.index, mission::MessageShadow(s_.follower_spec)});
     }
     a.sup = std::make_unique<mission::Supervisor>(i == 0 ? *leader_syn_ : *follower_syn_, v.name);
+    if (i == 0 && leader_modes_.empty()) {
+      leader_ev_ = bind_leader_events(*a.sup, s_.leader_plant);
+      leader_modes_ = bind_modes(*a.sup, s_.leader_plant, "leader");
+    }
+    if (i > 0 && follower_modes_.empty()) {
+      follower_ev_ = bind_follower_events(*a.sup, s_.follower_plant);
+      follower_modes_ = bind_modes(*a.sup, s_.follower_plant, "follower");
+    }
+    a.ev = i == 0 ? &leader_ev_ : &follower_ev_;
+    a.modes = i == 0 ? &leader_modes_ : &follower_modes_;
     a.x = v.start;
     a.integrator = std::make_unique<vehicle::Integrator>(v.params, s_.current, s_.substep);
     a.passed.assign(s_.obstacles.size(), 0);
@@ -213,8 +303,8 @@ void Executive::setup() {
   r_.h = s_.gains.h;
 }
 
-bool Executive::fire(Auv& a, const std::string& event, double t, const std::string& note) {
-  EventRecord rec{t, a.index, event, a.sup->state_name(), "", {}, note};
+bool Executive::fire(Auv& a, des::EventId event, double t, const std::string& note) {
+  EventRecord rec{t, a.index, a.sup->events().name(event), a.sup->state_name(), "", {}, note};
   for (des::EventId e : a.sup->enabled_controllable()) rec.enabled.push_back(a.sup->events().name(e));
   const std::string mode_before = a.sup->plant_state_name();
   const mission::FireResult fr = a.sup->fire(event);
@@ -231,7 +321,7 @@ bool Executive::fire(Auv& a, const std::string& event, double t, const std::stri
   rec.after = a.sup->state_name();
   if (a.sup->plant_state_name() != mode_before) ++r_.mode_switches[a.index];
   if (a.index == 0) {
-    r_.leader_string.push_back(event);
+    r_.leader_string.push_back(rec.event);
     r_.leader_string_times.push_back(t);
   }
   r_.events.push_back(std::move(rec));
@@ -247,11 +337,49 @@ void Executive::send(Auv& from, Downstream& to, mission::MessageShadow::Event ev
   }
 }
 
-void Executive::send_all(Auv& from, const std::string& event, double t) {
-  for (int i = 0; i < 4; ++i) {
-    if (event != mission::MessageShadow::kNames[i]) continue;
-    for (Downstream& d : from.downstream) send(from, d, mission::MessageShadow::Event(i), t);
+// A command to every direct follower, through what its specification
+// accepts (MessageShadow): a gathering command is not repeated when it was
+// the last one sent (the follower's supervisor would refuse the duplicate),
+// and one comes first where the specification needs it before the command.
+void Executive::send_all(Auv& from, mission::MessageShadow::Event event, double t) {
+  for (Downstream& d : from.downstream) {
+    // A formation command goes again (H_f accepts it in KF: a follower back
+    // in G from its own detour needs it); a gathering command does not.
+    const bool again = event == mission::MessageShadow::MFL || event == mission::MessageShadow::MFR;
+    std::array<mission::MessageShadow::Event, 2> seq;
+    const int n = d.shadow.plan(event, again, seq);
+    if (n == 0 && d.shadow.last() != event) {
+      r_.events.push_back({t, from.index, "-", from.sup->state_name(), from.sup->state_name(), {},
+                           fmt::format("not sent to {}: its specification accepts no way to {}", r_.names[d.follower],
+                                       mission::MessageShadow::kNames[event])});
+    }
+    for (int i = 0; i < n; ++i) send(from, d, seq[i], t);
   }
+}
+
+// The group leader tells its followers which formation to gather for: the
+// one its supervisor enables next. Only what each follower's specification
+// accepts is sent (MessageShadow), and nothing when that was the last command.
+void Executive::tell_followers_side(Auv& a, bool right, double t) {
+  using Ev = mission::MessageShadow::Event;
+  for (Downstream& d : a.downstream) {
+    if (auv_[d.follower].done || t < d.busy_until) continue;
+    const int last = d.shadow.last();
+    if (last == (right ? Ev::MFR : Ev::MFL)) continue;  // already keeping that side
+    std::array<Ev, 2> seq;
+    const int n = d.shadow.plan(right ? Ev::MR : Ev::ML, false, seq);
+    for (int i = 0; i < n; ++i) send(a, d, seq[i], t);
+  }
+}
+
+// The run ends at once: the supervisor enables nothing that makes progress.
+void Executive::stop_no_way(const Auv& a, double t, const std::string& what) {
+  std::string enabled;
+  for (des::EventId e : a.sup->enabled_controllable()) enabled += (enabled.empty() ? "" : ", ") + a.sup->events().name(e);
+  finished_ = true;
+  r_.outcome = fmt::format("the supervisor allows no way to {}: {} in state {} at t = {:.1f} s (phi enables: {})", what,
+                           r_.names[a.index], a.sup->state_name(), t, enabled.empty() ? "nothing" : enabled);
+  r_.outcome_kind = Outcome::SupervisorAllowsNoWay;
 }
 
 // A follower that leads (AUV1 of the chain) passes formation commands on by
@@ -358,14 +486,26 @@ Executive::DetourPlan Executive::plan_detour_for(Auv& a, const guidance::Path& l
   return DetourPlan::Infeasible;
 }
 
-bool Executive::plan_leader_detour(Auv& a, double t, std::string& side_event) {
-  switch (plan_detour_for(a, plan_.path, a.survey->target_s(), a.obstacle, s_.survey.spacing, t)) {
-    case DetourPlan::Left: side_event = "LOA"; return true;
-    case DetourPlan::Right: side_event = "ROA"; return true;
-    case DetourPlan::NotNeeded: side_event.clear(); return true;  // clear of the lane after all
-    case DetourPlan::Infeasible: break;
+// Both sides are planned: the supervisor decides which one is taken (in PC),
+// the planner only says which are feasible and how long each is.
+bool Executive::plan_leader_detour(Auv& a, double t) {
+  a.bypass_options = {};
+  for (const guidance::Side side : {guidance::Side::Left, guidance::Side::Right}) {
+    guidance::DetourSpec spec;
+    spec.obstacle = s_.obstacles[a.obstacle];
+    spec.side = side;
+    spec.clearance = s_.detour_clearance + kTrackingAllowance;
+    spec.max_offset = s_.survey.spacing;
+    try {
+      a.bypass_options[side == guidance::Side::Right] = guidance::plan_detour(plan_.path, a.survey->target_s(), spec);
+    } catch (const guidance::PlanningError& e) {
+      if (e.kind() == guidance::PlanningError::Kind::NotNeeded) return false;  // clear of the lane after all
+      r_.events.push_back({t, a.index, "-", a.sup->state_name(), a.sup->state_name(), {},
+                           fmt::format("no detour on the {}: {}", side == guidance::Side::Left ? "left" : "right",
+                                       e.what())});
+    }
   }
-  return false;
+  return true;
 }
 
 // A follower bypasses on a straight lane along the course it can hold.
@@ -446,14 +586,11 @@ void Executive::world_events(Auv& a, double t) {
         a.obstacle = *o;
         // Plan at once: the planner may find the lane clear after all (no OD),
         // or no feasible bypass on either side (OD, then the run ends in PC).
-        std::string side;
-        const bool feasible = plan_leader_detour(a, t, side);
-        if (feasible && side.empty()) {
+        if (!plan_leader_detour(a, t)) {
           a.passed[*o] = 1;
           return;
         }
-        a.bypass = feasible ? side : "";
-        fire(a, "OD", t, fmt::format("obstacle {} within {:.0f} m of the path ahead", *o, s_.detour_clearance));
+        fire(a, a.ev->OD, t, fmt::format("obstacle {} within {:.0f} m of the path ahead", *o, s_.detour_clearance));
         return;
       }
     }
@@ -467,7 +604,7 @@ void Executive::world_events(Auv& a, double t) {
         r_.outcome_kind = Outcome::AreaCovered;
         return;
       }
-      fire(a, "BR", t, fmt::format("end of lane {}", a.lane));
+      fire(a, a.ev->BR, t, fmt::format("end of lane {}", a.lane));
       return;
     }
     if (m == Mode::OA && a.detour_law && a.detour_law->target_at_end() && a.detour_law->errors().s1 > -3.0) {
@@ -475,7 +612,7 @@ void Executive::world_events(Auv& a, double t) {
       a.survey->set_path(&plan_.path, a.detour->s_rejoin);
       a.detour_law.reset();
       a.after_fsd = true;
-      fire(a, "FSD", t, "back on the lane");
+      fire(a, a.ev->FSD, t, "back on the lane");
     }
     return;
   }
@@ -489,12 +626,12 @@ void Executive::world_events(Auv& a, double t) {
   for (Downstream& d : auv_[a.leader].downstream) up = d.follower == a.index ? &d : up;
   if (a.in_contact && !contact) {
     a.in_contact = false;
-    if (a.sup->possible_in_plant(*a.sup->events().find("LL")) && fire(a, "LL", t, "acoustic contact with the leader lost")) {
+    if (a.sup->possible_in_plant(a.ev->LL) && fire(a, a.ev->LL, t, "acoustic contact with the leader lost")) {
       up->shadow.apply(mission::MessageShadow::LL);
     }
   } else if (!a.in_contact && contact) {
     a.in_contact = true;
-    if (a.sup->possible_in_plant(*a.sup->events().find("LF")) && fire(a, "LF", t, "acoustic contact regained")) {
+    if (a.sup->possible_in_plant(a.ev->LF) && fire(a, a.ev->LF, t, "acoustic contact regained")) {
       up->shadow.apply(mission::MessageShadow::LF);
     }
   }
@@ -507,7 +644,7 @@ void Executive::world_events(Auv& a, double t) {
                                                                 s_.slot_distance);
         a.detour_law = std::make_unique<control::PathFollower>(a.integrator->params(), s_.gains, &a.detour->path, 0.0);
         a.detour_law->set_forward_only(true);
-        fire(a, "OD", t, fmt::format("obstacle {} ahead; own detour {:.0f} m, clearance {:.1f} m", *o, a.detour->path.length(), a.detour->min_clearance));
+        fire(a, a.ev->OD, t, fmt::format("obstacle {} ahead; own detour {:.0f} m, clearance {:.1f} m", *o, a.detour->path.length(), a.detour->min_clearance));
         return;
       }
     }
@@ -517,7 +654,7 @@ void Executive::world_events(Auv& a, double t) {
     if (law.target_at_end() && law.errors().s1 > -3.0) {
       a.passed[a.obstacle] = 1;
       a.detour.reset();
-      fire(a, "FSD", t, "detour done");
+      fire(a, a.ev->FSD, t, "detour done");
       return;
     }
   }
@@ -532,69 +669,101 @@ void Executive::world_events(Auv& a, double t) {
     const bool turned_back = Vec2(std::cos(a.x.psi), std::sin(a.x.psi)).dot(dir) < 0;
     if ((Vec2(a.x.x, a.x.y) - ln.end).dot(dir) >= 0 || turned_back) {
       ++a.lane;
-      // At a U-turn the leader alternates the formation: the next lane's is
-      // the other side of the one made on this lane. Not a flip of the
-      // target side: the follower's own leader may have told it already to
-      // gather for the next lane's side (drive_followers).
-      a.right_side = !a.formation_right;
-      fire(a, "BR", t, "past the end of the lane");
+      // The side of the next lane's formation is not decided here: the group
+      // leader's supervisor decides it, and the follower is told (ML / MR).
+      fire(a, a.ev->BR, t, "past the end of the lane");
     }
   }
 }
 
 void Executive::decide(Auv& a, double t) {
+  using Ev = mission::MessageShadow::Event;
   const Mode m = a.mode();
-  auto enabled = [&](const char* e) { return a.sup->enabled(*a.sup->events().find(e)); };
+  const BoundEvents& ev = *a.ev;
+  auto enabled = [&](des::EventId e) { return a.sup->enabled(e); };
   if (a.index == 0) {
     if (m == Mode::PC && !a.after_fsd) {
-      const std::string side = a.bypass;
-      if (side.empty()) {
+      // The planner ranks the feasible sides (the shorter detour first); the
+      // supervisor decides which of them may be taken.
+      std::array<int, 2> order{0, 1};
+      const auto length = [&](int i) { return a.bypass_options[i] ? a.bypass_options[i]->path.length() : INFINITY; };
+      if (length(1) < length(0)) order = {1, 0};
+      if (!a.bypass_options[0] && !a.bypass_options[1]) {
         finished_ = true;
         r_.outcome = fmt::format("no feasible detour around obstacle {} at t = {:.1f} s: the leader stops", a.obstacle, t);
         r_.outcome_kind = Outcome::NoFeasibleDetour;
         return;
       }
-      if (enabled(side.c_str()) && fire(a, side, t, fmt::format("bypass on the {} (obstacle centre on the other side)",
-                                                                side == "LOA" ? "left" : "right"))) {
-        a.detour_law = std::make_unique<control::PathFollower>(a.integrator->params(), s_.gains, &a.detour->path, 0.0);
-        a.detour_law->set_forward_only(true);
+      for (int i : order) {
+        if (!a.bypass_options[i]) continue;
+        const des::EventId e = i == 1 ? ev.ROA : ev.LOA;
+        if (!enabled(e)) continue;
+        a.detour = a.bypass_options[i];
+        const std::string other = a.bypass_options[1 - i] ? fmt::format("{:.0f} m", length(1 - i)) : "infeasible";
+        if (fire(a, e, t, fmt::format("bypass on the {}: {:.0f} m detour (the other side: {})", i == 1 ? "right" : "left",
+                                      length(i), other))) {
+          a.detour_law = std::make_unique<control::PathFollower>(a.integrator->params(), s_.gains, &a.detour->path, 0.0);
+          a.detour_law->set_forward_only(true);
+        }
+        return;
       }
+      stop_no_way(a, t, fmt::format("bypass obstacle {} (feasible: {})", a.obstacle,
+                                    a.bypass_options[0] && a.bypass_options[1] ? "both sides"
+                                    : a.bypass_options[0]                      ? "the left side only"
+                                                                               : "the right side only"));
       return;
     }
+    // After the detour, and in G, the supervisor says how the group goes on:
+    // a formation at once (MFL, MFR) or gathering first (ML, MR), in that
+    // order of preference among what phi enables.
+    const std::array<std::pair<des::EventId, Ev>, 4> goes_on{
+        {{ev.MFL, Ev::MFL}, {ev.MFR, Ev::MFR}, {ev.ML, Ev::ML}, {ev.MR, Ev::MR}}};
     if (m == Mode::PC && a.after_fsd) {
-      // Exactly one of MFL, MFR, ML, MR is enabled after FSD (Table I rows 9, 10, 13, 14).
-      for (const char* e : {"MFL", "MFR", "ML", "MR"}) {
-        if (enabled(e)) {
-          fire(a, e, t, "after the detour, as the specification allows");
-          send_all(a, e, t);
-          a.after_fsd = false;
-          return;
-        }
+      for (const auto& [e, msg] : goes_on) {
+        if (!enabled(e)) continue;
+        fire(a, e, t, "after the detour, as the supervisor enables");
+        send_all(a, msg, t);
+        a.after_fsd = false;
+        return;
       }
+      stop_no_way(a, t, "go on after the detour");
       return;
     }
     if (m == Mode::G) {
-      const bool on_lane = a.lane < static_cast<int>(plan_.lanes.size()) &&
-                           a.survey->target_s() >= plan_.lanes[a.lane].s_start;
-      if (!on_lane) return;
-      for (const char* e : {"MFL", "MFR"}) {
-        if (enabled(e) && followers_ready(std::string(e) == "MFR")) {
-          fire(a, e, t, "followers gathered");
-          send_all(a, e, t);
+      const bool can_left = enabled(ev.MFL), can_right = enabled(ev.MFR);
+      if (!can_left && !can_right) {
+        for (const auto& [e, msg] : goes_on) {
+          if (!enabled(e)) continue;
+          fire(a, e, t, "gathering first, as the supervisor enables");
+          send_all(a, msg, t);
           return;
         }
+        stop_no_way(a, t, fmt::format("make a formation for lane {}", a.lane + 1));
+        return;
       }
+      // The next formation is the one phi enables; where it enables both,
+      // the one the followers are ready for, else the one they were told.
+      bool right = can_right;
+      if (can_left && can_right) {
+        const int told = a.downstream.empty() ? Ev::ML : a.downstream.front().shadow.last();
+        right = followers_ready(true) || (!followers_ready(false) && (told == Ev::MR || told == Ev::MFR));
+      }
+      tell_followers_side(a, right, t);
+      const bool on_lane = a.lane < static_cast<int>(plan_.lanes.size()) &&
+                           a.survey->target_s() >= plan_.lanes[a.lane].s_start;
+      if (!on_lane || !followers_ready(right)) return;
+      fire(a, right ? ev.MFR : ev.MFL, t, "followers gathered");
+      send_all(a, right ? Ev::MFR : Ev::MFL, t);
     }
     return;
   }
   // Follower: messages due from its leader.
-  static const char* shared[] = {"MFL", "MFR", "ML", "MR"};
   while (auto msg = link_.receive(t, a.index)) {
-    const std::string e = shared[msg->event];
+    const des::EventId e = ev.message[msg->event];
     const Mode before = a.mode();
     if (fire(a, e, t, fmt::format("message from {}", r_.names[msg->from]))) {
-      a.right_side = (e == "MFR" || e == "MR");
-      if (e == "MFL" || e == "MFR") a.formation_right = e == "MFR";
+      a.right_side = e == ev.MFR || e == ev.MR;
+      if (e == ev.MFL || e == ev.MFR) a.formation_right = e == ev.MFR;
       if (a.mode() == Mode::KLF || a.mode() == Mode::KRF) {
         if (before != a.mode()) a.keeper->reset();
         a.keeper->set_slot(slot_for(a.mode() == Mode::KRF));
@@ -603,7 +772,7 @@ void Executive::decide(Auv& a, double t) {
   }
   if (m == Mode::W) {
     if (a.wait_since < 0) a.wait_since = t;
-    if (t - a.wait_since >= s_.wait_timeout && enabled("timeout")) fire(a, "timeout", t, "leader not found in time");
+    if (t - a.wait_since >= s_.wait_timeout && enabled(ev.timeout)) fire(a, ev.timeout, t, "leader not found in time");
   } else {
     a.wait_since = -1;
   }
@@ -763,6 +932,7 @@ MissionResult Executive::run() {
     if (!in) r_.leader_string_leaves_at = static_cast<int>(i);
   }
   r_.leader_string_in_spec = in;
+  for (const Auv& a : auv_) r_.final_states.push_back({a.sup->state_name(), a.sup->marked(), a.sup->events_to_marked()});
   return r_;
 }
 

@@ -102,7 +102,7 @@ struct Closest {
 };
 
 // How the mission ended. Only AreaCovered is its goal.
-enum class Outcome { AreaCovered, NoFeasibleDetour, DurationReached };
+enum class Outcome { AreaCovered, NoFeasibleDetour, SupervisorAllowsNoWay, DurationReached };
 
 struct MissionResult {
   std::vector<std::string> names;
@@ -131,6 +131,14 @@ struct MissionResult {
   std::vector<std::string> leader_string;
   std::vector<double> leader_string_times;  // s, one per event of leader_string
   int leader_string_leaves_at = -1;         // index of the first event outside L(H); -1: none
+  // Liveness, next to the prefix check: where each vehicle's supervisor
+  // ended, whether that state is marked, and the fewest events to one that is.
+  struct FinalState {
+    std::string state;
+    bool marked = false;
+    int events_to_marked = -1;  // -1: no marked state reachable
+  };
+  std::vector<FinalState> final_states;  // per vehicle
   std::vector<guidance::Vec2> planned_path;  // the lawn-mower, sampled every 2 m
   double simulated_seconds = 0, wall_seconds = 0;
   double saturation_share() const { return periods ? double(saturated) / double(periods) : 0; }

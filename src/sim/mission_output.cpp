@@ -116,6 +116,13 @@ nlohmann::ordered_json summary_json(const MissionResult& r, const std::vector<Fa
   j["supervisor_violations"] = r.violations;
   j["leader_string_in_spec"] = r.leader_string_in_spec;
   j["leader_string"] = r.leader_string;
+  nlohmann::ordered_json live = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < r.final_states.size(); ++i) {
+    const auto& f = r.final_states[i];
+    live.push_back({{"vehicle", r.names[i]}, {"state", f.state}, {"marked", f.marked},
+                    {"events_to_marked", f.events_to_marked < 0 ? nlohmann::ordered_json() : nlohmann::ordered_json(f.events_to_marked)}});
+  }
+  j["final_supervisor_states"] = live;
   j["simulated_per_wall_second"] = r.simulated_seconds / std::max(r.wall_seconds, 1e-9);
   for (const auto& [k, v] : extra.items()) j[k] = v;
   return j;

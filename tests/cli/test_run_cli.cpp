@@ -261,6 +261,35 @@ TEST(RunBadInput, IsRefusedWithTheKeyAndRangeAndNothingWritten) {
   }
 }
 
+// Renamed events in copies of the follower's models (valid models that pass
+// every check): exit 2 naming the event and the file, never a crash.
+TEST(RunBadInput, ModelsWithoutAnEventTheExecutiveUsesAreRefused) {
+  const fs::path cwd = workdir("renamed");
+  for (const char* f : {"follower_plant.yaml", "follower_spec.yaml"}) {
+    std::string t = read(fs::path(SHOAL_SOURCE_DIR) / "models/des" / f);
+    for (const char* e : {"LL", "LF"}) {
+      const std::string from = std::string(" ") + e, to = std::string(" Link") + (e[1] == 'L' ? "Lost" : "Found");
+      for (std::size_t at = 0; (at = t.find(from + ":", at)) != std::string::npos;) t.replace(at, from.size(), to);
+      for (std::size_t at = 0; (at = t.find(from + " ", at)) != std::string::npos;) t.replace(at, from.size(), to);
+      for (std::size_t at = 0; (at = t.find(from + "\n", at)) != std::string::npos;) t.replace(at, from.size(), to);
+    }
+    std::ofstream(cwd / f) << t;
+  }
+  std::string scen = read(fs::path(SHOAL_SOURCE_DIR) / "scenarios/link_outage.yaml");
+  for (const char* f : {"follower_plant", "follower_spec"}) {
+    const std::string from = std::string("models/des/") + f + ".yaml";
+    scen.replace(scen.find(from), from.size(), std::string(f) + ".yaml");
+  }
+  std::ofstream(cwd / "renamed.yaml") << scen;
+  const auto before = listing(cwd);
+  const Outcome r = run_in(cwd, "run --quiet renamed.yaml --out res");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("no event 'LL'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("follower_plant.yaml"), std::string::npos) << r.err;
+  EXPECT_EQ(listing(cwd), before);
+}
+
 TEST(RunPaths, AShippedScenarioIsFoundFromAnyFolder) {
   const fs::path cwd = workdir("paths");
   const Outcome r = run_in(cwd, "run --quiet --json scenarios/link_outage.yaml --out res");

@@ -2,6 +2,6 @@ add_executable(shoal_mission_tests ${CMAKE_CURRENT_LIST_DIR}/test_supervisor.cpp
 target_link_libraries(shoal_mission_tests PRIVATE shoal_mission shoal_test_support GTest::gtest_main)
 gtest_discover_tests(shoal_mission_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(shoal_mission_run_tests ${CMAKE_CURRENT_LIST_DIR}/test_mission.cpp ${CMAKE_CURRENT_LIST_DIR}/test_failures.cpp)
+add_executable(shoal_mission_run_tests ${CMAKE_CURRENT_LIST_DIR}/test_mission.cpp ${CMAKE_CURRENT_LIST_DIR}/test_failures.cpp ${CMAKE_CURRENT_LIST_DIR}/test_decisions.cpp)
 target_link_libraries(shoal_mission_run_tests PRIVATE shoal_sim shoal_report shoal_test_support GTest::gtest_main)
 gtest_discover_tests(shoal_mission_run_tests DISCOVERY_TIMEOUT 60)
