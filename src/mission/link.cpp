@@ -5,7 +5,8 @@ namespace shoal::mission {
 AcousticLink::AcousticLink(LinkParams params, std::uint64_t seed, std::size_t capacity)
     : params_(params), rng_(seed), slots_(capacity), used_(capacity, 0) {}
 
-bool AcousticLink::send(double now, int from, int to, int event, double distance) {
+bool AcousticLink::send(double now, int from, int to, int event, double distance, MessageKind kind,
+                        std::uint32_t seq) {
   ++sent_;
   if (distance > params_.range) {
     ++out_of_range_;
@@ -17,7 +18,7 @@ bool AcousticLink::send(double now, int from, int to, int event, double distance
   }
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     if (!used_[i]) {
-      slots_[i] = {now + params_.delay, from, to, event};
+      slots_[i] = {now + params_.delay, from, to, event, kind, seq};
       used_[i] = 1;
       return true;
     }

@@ -15,12 +15,19 @@ struct LinkParams {
   double range = 500;       // m
   double delay = 0.5;       // s, propagation and processing
   double loss_rate = 0.0;   // probability that a message in range is lost
+  double resend_period = 2; // s: an unacknowledged command or status report is sent again after this
 };
+
+// What a message carries (mission/reliable.h): a command (a shared event),
+// a status report, or the acknowledgement of either.
+enum class MessageKind : std::uint8_t { Command, CommandAck, Status, StatusAck };
 
 struct Message {
   double deliver_at = 0;
   int from = 0, to = 0;
-  int event = 0;            // the shared event it carries (an index the caller defines)
+  int event = 0;            // the shared event it carries (an index the caller defines), or a status payload
+  MessageKind kind = MessageKind::Command;
+  std::uint32_t seq = 0;    // sequence number (commands, status) or the one acknowledged
 };
 
 class AcousticLink {
@@ -29,7 +36,11 @@ class AcousticLink {
 
   // Queues a message; false (and nothing queued) if out of range, lost, or
   // the queue is full (counted in dropped()).
-  bool send(double now, int from, int to, int event, double distance);
+  // The sender cannot tell a lost message from a delivered one: callers
+  // that must know use acknowledgements (mission/reliable.h); the result is
+  // for tests and statistics.
+  bool send(double now, int from, int to, int event, double distance, MessageKind kind = MessageKind::Command,
+            std::uint32_t seq = 0);
   // The next message due for `to` at time `now`, oldest first.
   std::optional<Message> receive(double now, int to);
   // Whether two vehicles hear each other now (for FL/FF, LL/LF).

@@ -83,6 +83,7 @@ struct Link {
   double range = 500;     // m, > 0
   double delay = 0.5;     // s, >= 0
   double loss_rate = 0;   // probability in [0, 1] that a message in range is lost
+  double resend_period = 2;  // s, > 0 (optional key): unacknowledged commands and status are resent after this
 };
 
 // Fault injection: the vehicle neither sends nor receives during [from, to).

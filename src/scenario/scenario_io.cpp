@@ -688,12 +688,15 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
     s.sensors.swath_width = within(c, m["swath_width"], m.path("swath_width"), 0, kMaxDistance, "m", true);
   }
   {
-    const Map m(c, top["link"], "link", {"range", "delay", "loss_rate"});
+    const Map m(c, top["link"], "link", {"range", "delay", "loss_rate"}, {"resend_period"});
     s.link.range = within(c, m["range"], m.path("range"), 0, kMaxLinkRange, "m", true);
     s.link.delay = within(c, m["delay"], m.path("delay"), 0, kMaxDuration, "s");
     s.link.loss_rate = number(c, m["loss_rate"], m.path("loss_rate"));
     if (!(s.link.loss_rate >= 0 && s.link.loss_rate <= 1)) {
       c.fail(m["loss_rate"], m.path("loss_rate"), fmt::format("must be a probability in [0, 1], got {}", s.link.loss_rate));
+    }
+    if (m.has("resend_period")) {
+      s.link.resend_period = within(c, m["resend_period"], m.path("resend_period"), 0, kMaxDuration, "s", true);
     }
   }
   if (top.has("link_outages")) {
@@ -813,8 +816,8 @@ std::string write_scenario(const Scenario& s) {
   }
   line("  navigation_noise_scale: " + num(s.sensors.navigation_noise_scale));
   line("  swath_width: " + num(s.sensors.swath_width));
-  line(fmt::format("link: {{range: {}, delay: {}, loss_rate: {}}}", num(s.link.range), num(s.link.delay),
-                   num(s.link.loss_rate)));
+  line(fmt::format("link: {{range: {}, delay: {}, loss_rate: {}, resend_period: {}}}", num(s.link.range),
+                   num(s.link.delay), num(s.link.loss_rate), num(s.link.resend_period)));
   if (s.link_outages.empty()) line("link_outages: []");
   else line("link_outages:");
   for (const auto& l : s.link_outages) {
@@ -943,6 +946,7 @@ std::vector<std::string> differences(const Scenario& a, const Scenario& b) {
   cmp("link.range", a.link.range, b.link.range);
   cmp("link.delay", a.link.delay, b.link.delay);
   cmp("link.loss_rate", a.link.loss_rate, b.link.loss_rate);
+  cmp("link.resend_period", a.link.resend_period, b.link.resend_period);
   if (a.link_outages.size() != b.link_outages.size()) {
     d.push_back("link_outages");
   } else {

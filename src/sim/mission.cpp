@@ -20,6 +20,7 @@
 #include "des/input_error.h"
 #include "des/synthesis.h"
 #include "mission/message_shadow.h"
+#include "mission/reliable.h"
 #include "mission/supervisor.h"
 #include "vehicle/integrator.h"
 
@@ -150,12 +151,19 @@ des::SynthesisResult synthesize_checked(const des::Automaton& plant, const des::
 struct Downstream {
   int follower;
   mission::MessageShadow shadow;
-  double busy_until = -1;  // a message is on its way until then: wait for it to land
+  mission::CommandOutbox out;  // commands sent and not yet acknowledged: no new plan until they are
 };
+
+// A follower's status report (mission/reliable.h payload): what its leader
+// and the group leader read its readiness from, instead of its true state.
+enum StatusBit : int { kKeepingLeft = 1, kKeepingRight = 2, kReadyLeft = 4, kReadyRight = 8, kDone = 16 };
 
 struct Auv {
   int index = 0;
   int leader = -1;
+  mission::CommandInbox inbox;           // commands from its leader
+  mission::StatusOutbox status;          // its status, to its leader [0] and the group leader [1]
+  std::vector<mission::StatusView> heard;  // a leader: the latest status of every vehicle
   std::vector<int> followers;
   std::vector<Downstream> downstream;  // one per follower
   std::unique_ptr<mission::Supervisor> sup;
@@ -203,6 +211,12 @@ class Executive {
   bool fire(Auv& a, des::EventId event, double t, const std::string& note);
   void stop_no_way(const Auv& a, double t, const std::string& what);
   void send(Auv& from, Downstream& to, mission::MessageShadow::Event event, double t);
+  void transmit(const Auv& from, int to, mission::MessageKind kind, int event, std::uint32_t seq, double t,
+                const char* what);
+  void exchange(Auv& a, double t);
+  void take_command(Auv& a, const mission::Message& msg, double t);
+  int status_payload(const Auv& f) const;
+  bool ready_as_heard(const Auv& by, int f, bool right) const;
   void send_all(Auv& from, mission::MessageShadow::Event event, double t);
   void tell_followers_side(Auv& a, bool right, double t);
   void drive_followers(Auv& a, double t);
@@ -218,7 +232,7 @@ class Executive {
   enum class DetourPlan { Left, Right, NotNeeded, Infeasible };
   DetourPlan plan_detour_for(Auv& a, const guidance::Path& lane, double s_from, int o, double max_offset, double t);
   bool plan_leader_detour(Auv& a, double t);
-  bool followers_ready(bool right) const;
+  bool followers_ready(const Auv& by, bool right) const;
   bool gathered(const Auv& f, bool right) const;
   vehicle::State group_reference() const;
   vehicle::State ideal_pose(int v, bool right) const;
@@ -269,7 +283,7 @@ void Executive::setup() {
     }
     if (v.leader >= 0) {
       auv_[v.leader].followers.push_back(a.index);
-      auv_[v.leader].downstream.push_back({a.index, mission::MessageShadow(s_.follower_spec)});
+      auv_[v.leader].downstream.push_back({a.index, mission::MessageShadow(s_.follower_spec), {}});
     }
     a.sup = std::make_unique<mission::Supervisor>(i == 0 ? *leader_syn_ : *follower_syn_, v.name);
     if (i == 0 && leader_modes_.empty()) {
@@ -280,6 +294,7 @@ void Executive::setup() {
       follower_ev_ = bind_follower_events(*a.sup, s_.follower_plant);
       follower_modes_ = bind_modes(*a.sup, s_.follower_plant, "follower");
     }
+    a.heard.resize(n);
     a.ev = i == 0 ? &leader_ev_ : &follower_ev_;
     a.modes = i == 0 ? &leader_modes_ : &follower_modes_;
     a.x = v.start;
@@ -328,13 +343,128 @@ bool Executive::fire(Auv& a, des::EventId event, double t, const std::string& no
   return true;
 }
 
+// A command: queued until acknowledged (resent by exchange()), and sent now.
+// The shadow follows what was commanded, not what arrived: the resends make
+// the two agree.
 void Executive::send(Auv& from, Downstream& to, mission::MessageShadow::Event event, double t) {
-  const Auv& b = auv_[to.follower];
-  if (outage(from.index, t) || outage(b.index, t)) return;  // the modem of one side is down: the message is lost
-  if (link_.send(t, from.index, b.index, event, std::hypot(b.x.x - from.x.x, b.x.y - from.x.y))) {
-    to.shadow.apply(event);
-    to.busy_until = t + s_.link.delay + s_.gains.h;  // landed, and taken in the receiver's period
+  const std::uint32_t seq = to.out.push(event);
+  if (seq == 0) {
+    r_.events.push_back({t, from.index, "-", from.sup->state_name(), from.sup->state_name(), {},
+                         fmt::format("outbox to {} full: {} not sent", r_.names[to.follower],
+                                     mission::MessageShadow::kNames[event])});
+    return;
   }
+  to.shadow.apply(event);
+  transmit(from, to.follower, mission::MessageKind::Command, event, seq, t, "send");
+  to.out.transmitted(t);
+}
+
+// One message on the link, logged (events.csv) with what became of it.
+void Executive::transmit(const Auv& from, int to, mission::MessageKind kind, int event, std::uint32_t seq, double t,
+                         const char* what) {
+  const Auv& b = auv_[to];
+  const bool down = outage(from.index, t) || outage(b.index, t);  // the modem of one side is down: lost
+  const bool sent = !down && link_.send(t, from.index, b.index, event, std::hypot(b.x.x - from.x.x, b.x.y - from.x.y),
+                                        kind, seq);
+  std::string label;
+  switch (kind) {
+    case mission::MessageKind::Command:
+      label = fmt::format("{} {}#{}", what, mission::MessageShadow::kNames[event], seq);
+      break;
+    case mission::MessageKind::CommandAck: label = fmt::format("ack #{}", seq); break;
+    case mission::MessageKind::Status: label = fmt::format("{} status #{} ({})", what, seq, event); break;
+    case mission::MessageKind::StatusAck: label = fmt::format("ack status #{}", seq); break;
+  }
+  r_.events.push_back({t, from.index, label, from.sup->state_name(), from.sup->state_name(), {},
+                       fmt::format("to {}{}", r_.names[to], down ? "; lost (modem down)" : sent ? "" : "; lost on the link")});
+}
+
+// Receives everything due for `a`, acknowledges it, and resends what is
+// owed: its unacknowledged commands to each follower, its status report.
+void Executive::exchange(Auv& a, double t) {
+  using mission::MessageKind;
+  while (auto msg = link_.receive(t, a.index)) {
+    switch (msg->kind) {
+      case MessageKind::Command: take_command(a, *msg, t); break;
+      case MessageKind::CommandAck:
+        for (Downstream& d : a.downstream) {
+          if (d.follower == msg->from) d.out.acknowledge(msg->seq);
+        }
+        break;
+      case MessageKind::Status:
+        a.heard[msg->from].receive(msg->event, msg->seq);
+        transmit(a, msg->from, MessageKind::StatusAck, 0, msg->seq, t, "ack");
+        break;
+      case MessageKind::StatusAck:
+        a.status.acknowledge(msg->from == a.leader ? 0 : 1, msg->seq);
+        break;
+    }
+  }
+  const double period = s_.link.resend_period;
+  for (Downstream& d : a.downstream) {
+    if (!d.out.due(t, period)) continue;
+    for (int i = 0; i < d.out.size(); ++i) {
+      transmit(a, d.follower, MessageKind::Command, d.out[i].event, d.out[i].seq, t, "resend");
+    }
+    d.out.transmitted(t);
+  }
+  if (a.index == 0) return;
+  // A changed status goes out at once; an unacknowledged one every period.
+  const bool changed = a.status.update(status_payload(a));
+  if (changed || a.status.due(t, period)) {
+    bool any = false;
+    for (int k = 0; k < mission::StatusOutbox::kRecipients; ++k) {
+      const int to = k == 0 ? a.leader : 0;
+      if ((k == 1 && a.leader == 0) || !a.status.owed(k)) continue;
+      transmit(a, to, MessageKind::Status, a.status.payload(), a.status.seq(), t, changed ? "send" : "resend");
+      any = true;
+    }
+    if (any) a.status.transmitted(t);
+  }
+}
+
+// A command from its leader: taken once, in order, and acknowledged.
+void Executive::take_command(Auv& a, const mission::Message& msg, double t) {
+  const BoundEvents& ev = *a.ev;
+  const auto take = a.inbox.receive(msg.seq);
+  transmit(a, msg.from, mission::MessageKind::CommandAck, 0, a.inbox.taken(), t, "ack");
+  if (take != mission::CommandInbox::Take::New) {
+    r_.events.push_back({t, a.index, "-", a.sup->state_name(), a.sup->state_name(), {},
+                         fmt::format("{} {}#{} from {}: {}", take == mission::CommandInbox::Take::Duplicate ? "duplicate" : "out of order",
+                                     mission::MessageShadow::kNames[msg.event], msg.seq, r_.names[msg.from],
+                                     take == mission::CommandInbox::Take::Duplicate ? "acknowledged, not taken again"
+                                                                                    : "dropped, its predecessor comes first")});
+    return;
+  }
+  const des::EventId e = ev.message[msg.event];
+  const Mode before = a.mode();
+  if (fire(a, e, t, fmt::format("message #{} from {}", msg.seq, r_.names[msg.from]))) {
+    a.right_side = e == ev.MFR || e == ev.MR;
+    if (e == ev.MFL || e == ev.MFR) a.formation_right = e == ev.MFR;
+    if (a.mode() == Mode::KLF || a.mode() == Mode::KRF) {
+      if (before != a.mode()) a.keeper->reset();
+      a.keeper->set_slot(slot_for(a.mode() == Mode::KRF));
+    }
+  }
+}
+
+int Executive::status_payload(const Auv& f) const {
+  const Mode m = f.mode();
+  if (m == Mode::S || f.done) return kDone;
+  if (m == Mode::KLF) return kKeepingLeft;
+  if (m == Mode::KRF) return kKeepingRight;
+  if (gathered(f, false)) return kReadyLeft;
+  if (gathered(f, true)) return kReadyRight;
+  return 0;
+}
+
+// Follower f ready for `right`'s formation (gathered for it, or keeping it),
+// as `by` last heard from it.
+bool Executive::ready_as_heard(const Auv& by, int f, bool right) const {
+  const mission::StatusView& v = by.heard[f];
+  if (!v.known()) return false;
+  if (v.payload & kDone) return true;
+  return (v.payload & (right ? (kKeepingRight | kReadyRight) : (kKeepingLeft | kReadyLeft))) != 0;
 }
 
 // A command to every direct follower, through what its specification
@@ -363,7 +493,7 @@ void Executive::send_all(Auv& from, mission::MessageShadow::Event event, double 
 void Executive::tell_followers_side(Auv& a, bool right, double t) {
   using Ev = mission::MessageShadow::Event;
   for (Downstream& d : a.downstream) {
-    if (auv_[d.follower].done || t < d.busy_until) continue;
+    if (!d.out.empty()) continue;  // the last command is not acknowledged yet
     const int last = d.shadow.last();
     if (last == (right ? Ev::MFR : Ev::MFL)) continue;  // already keeping that side
     std::array<Ev, 2> seq;
@@ -398,17 +528,18 @@ void Executive::drive_followers(Auv& a, double t) {
   const bool keeping = m == Mode::KLF || m == Mode::KRF;
   const bool right = keeping ? m == Mode::KRF : a.right_side;
   for (Downstream& d : a.downstream) {
-    const Auv& b = auv_[d.follower];
-    if (b.done || t < d.busy_until) continue;
-    const Mode fm = b.mode();
+    if (!d.out.empty()) continue;  // the last command is not acknowledged yet
+    const mission::StatusView& heard = a.heard[d.follower];
+    if (heard.payload & kDone) continue;
     Ev target = right ? Ev::MR : Ev::ML;  // gather for that side
     bool again = false;
     if (keeping) {
-      if ((fm == Mode::KLF || fm == Mode::KRF) && (fm == Mode::KRF) == right) continue;
-      // Gathered for the side its leader keeps: make the formation. Again if
-      // need be: a follower whose own detour ended after the formation was
-      // made is in G although MFL/MFR was its last message.
-      if (gathered(b, right)) {
+      if (heard.payload & (right ? kKeepingRight : kKeepingLeft)) continue;
+      // Gathered for the side its leader keeps (its status says so): make
+      // the formation. Again if need be: a follower whose own detour ended
+      // after the formation was made is in G although MFL/MFR was its last
+      // message.
+      if (heard.payload & (right ? kReadyRight : kReadyLeft)) {
         target = right ? Ev::MFR : Ev::MFL;
         again = true;
       }
@@ -550,19 +681,11 @@ vehicle::State Executive::ideal_pose(int v, bool right) const {
 }
 
 // Every follower still in the mission is gathered for the formation on
-// `right`'s side (in G and inside the keeping law's admissible set), or
-// already keeping that formation. Read from the vehicles' states: a stand-in
-// for the status messages a real group would exchange.
-bool Executive::followers_ready(bool right) const {
+// `right`'s side or already keeping it, as `by` last heard from their status
+// reports (not from their true states).
+bool Executive::followers_ready(const Auv& by, bool right) const {
   for (std::size_t i = 1; i < auv_.size(); ++i) {
-    const Auv& f = auv_[i];
-    if (f.done) continue;
-    const Mode m = f.mode();
-    if (m == Mode::KLF || m == Mode::KRF) {
-      if ((m == Mode::KRF) != right) return false;
-      continue;
-    }
-    if (!gathered(f, right)) return false;
+    if (!ready_as_heard(by, static_cast<int>(i), right)) return false;
   }
   return true;
 }
@@ -746,29 +869,16 @@ void Executive::decide(Auv& a, double t) {
       bool right = can_right;
       if (can_left && can_right) {
         const int told = a.downstream.empty() ? Ev::ML : a.downstream.front().shadow.last();
-        right = followers_ready(true) || (!followers_ready(false) && (told == Ev::MR || told == Ev::MFR));
+        right = followers_ready(a, true) || (!followers_ready(a, false) && (told == Ev::MR || told == Ev::MFR));
       }
       tell_followers_side(a, right, t);
       const bool on_lane = a.lane < static_cast<int>(plan_.lanes.size()) &&
                            a.survey->target_s() >= plan_.lanes[a.lane].s_start;
-      if (!on_lane || !followers_ready(right)) return;
+      if (!on_lane || !followers_ready(a, right)) return;
       fire(a, right ? ev.MFR : ev.MFL, t, "followers gathered");
       send_all(a, right ? Ev::MFR : Ev::MFL, t);
     }
     return;
-  }
-  // Follower: messages due from its leader.
-  while (auto msg = link_.receive(t, a.index)) {
-    const des::EventId e = ev.message[msg->event];
-    const Mode before = a.mode();
-    if (fire(a, e, t, fmt::format("message from {}", r_.names[msg->from]))) {
-      a.right_side = e == ev.MFR || e == ev.MR;
-      if (e == ev.MFL || e == ev.MFR) a.formation_right = e == ev.MFR;
-      if (a.mode() == Mode::KLF || a.mode() == Mode::KRF) {
-        if (before != a.mode()) a.keeper->reset();
-        a.keeper->set_slot(slot_for(a.mode() == Mode::KRF));
-      }
-    }
   }
   if (m == Mode::W) {
     if (a.wait_since < 0) a.wait_since = t;
@@ -866,6 +976,7 @@ MissionResult Executive::run() {
     if (s_.progress && k % 500 == 0) s_.progress(double(k) / double(periods));
     for (auto& a : auv_) world_events(a, t);
     if (finished_) break;
+    for (auto& a : auv_) exchange(a, t);
     for (auto& a : auv_) decide(a, t);
     if (finished_) break;
     reference_ = group_reference();

@@ -23,7 +23,7 @@ MissionSetup mission_setup(const scenario::Scenario& s) {
   m.detection_margin = s.sensors.sonar.detection_margin;
   m.detour_clearance = s.detour_clearance;
   m.noise_scale = s.sensors.navigation_noise_scale;
-  m.link = {s.link.range, s.link.delay, s.link.loss_rate};
+  m.link = {s.link.range, s.link.delay, s.link.loss_rate, s.link.resend_period};
   m.wait_timeout = s.wait_timeout;
   m.min_separation = s.min_separation;
   m.leader_plant = s.supervisors.leader_plant.model;

@@ -9,6 +9,7 @@
 
 #include "des/formats.h"
 #include "des/input_error.h"
+#include "mission/reliable.h"
 #include "scenario/scenario_io.h"
 #include "sim/mission_output.h"
 #include "sim/mission_setup.h"
@@ -179,6 +180,70 @@ TEST(SupervisorDecides, AMissingEventIsAnInputErrorNamingIt) {
       EXPECT_NE(what.find(std::string("renamed_") + c.plant), std::string::npos) << what;
     }
   }
+}
+
+}  // namespace
+}  // namespace shoal::sim
+
+namespace shoal::sim {
+namespace {
+
+// Commands and status over a lossy, slow link, acknowledged and resent: the
+// default mission with 20 % of the messages lost and 2 s delay covers the
+// area for seeds 1-8 (sent once, as before, seeds 2-4 of 5 % loss stalled).
+TEST(ReliableLink, TwentyPercentLossAndTwoSecondsDelayStillCoverTheArea) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    scenario::Scenario s = scenario::default_scenario();
+    s.seed = seed;
+    s.link.loss_rate = 0.2;
+    s.link.delay = 2.0;
+    const MissionResult r = run_mission(mission_setup(s));
+    for (const auto& f : mission_failures(r, s.min_separation)) ADD_FAILURE() << f.kind << ": " << f.reason;
+    int lost = 0, resent = 0, acks = 0, duplicates = 0;
+    for (const auto& e : r.events) {
+      lost += e.note.find("lost on the link") != std::string::npos;
+      resent += e.event.rfind("resend ", 0) == 0;
+      acks += e.event.rfind("ack ", 0) == 0;
+      duplicates += e.note.rfind("duplicate ", 0) == 0;
+    }
+    // Every message is in the log: some were lost and resent, all acknowledged.
+    EXPECT_GT(lost, 0);
+    EXPECT_GT(resent, 0);
+    EXPECT_GT(acks, 0);
+    EXPECT_EQ(r.violations, 0);  // a duplicate is never fired twice
+    (void)duplicates;
+  }
+}
+
+TEST(ReliableLink, ADuplicateCommandIsAcknowledgedNotTakenAgain) {
+  mission::CommandInbox in;
+  EXPECT_EQ(in.receive(1), mission::CommandInbox::Take::New);
+  EXPECT_EQ(in.receive(1), mission::CommandInbox::Take::Duplicate);
+  EXPECT_EQ(in.receive(3), mission::CommandInbox::Take::OutOfOrder);  // 2 was lost: 3 waits for it
+  EXPECT_EQ(in.taken(), 1u);
+  EXPECT_EQ(in.receive(2), mission::CommandInbox::Take::New);
+  EXPECT_EQ(in.receive(3), mission::CommandInbox::Take::New);
+  mission::CommandOutbox out;
+  EXPECT_EQ(out.push(0), 1u);
+  EXPECT_EQ(out.push(2), 2u);
+  EXPECT_TRUE(out.due(0, 2));
+  out.transmitted(0);
+  EXPECT_FALSE(out.due(1.9, 2));
+  EXPECT_TRUE(out.due(2.0, 2));
+  out.acknowledge(1);
+  ASSERT_EQ(out.size(), 1);
+  EXPECT_EQ(out[0].event, 2);
+  out.acknowledge(5);
+  EXPECT_TRUE(out.empty());
+  mission::StatusOutbox st;
+  EXPECT_TRUE(st.update(4));
+  EXPECT_FALSE(st.update(4));  // unchanged: no new report
+  st.acknowledge(0, st.seq());
+  EXPECT_FALSE(st.owed(0));
+  EXPECT_TRUE(st.owed(1));
+  EXPECT_TRUE(st.update(8));
+  EXPECT_TRUE(st.owed(0));
 }
 
 }  // namespace
