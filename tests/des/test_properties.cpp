@@ -3,9 +3,12 @@
 // maximal. Maximality is checked against independent constructions written
 // here with none of the engine's code: an explicit enumeration of every
 // subset of product states (small products), and a textbook fixpoint over a
-// map-based product (larger ones).
+// map-based product (larger ones). The specification checker's
+// controllability verdict is checked the same way, both ways, against the
+// definition read over strings (tiny products) and over that map-based product.
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -311,6 +314,190 @@ TEST(SynthesisProperties, FixpointAndEnumerationAgree) {
     if (n.tuples.size() > 10) continue;
     EXPECT_EQ(supremal_by_enumeration(n), supremal_by_fixpoint(n)) << "seed " << seed;
   }
+}
+
+// ---- controllability against its definition (des/checks.h): with K =
+// Lm(G || H), for every s in closure(K) and uncontrollable u with su in L(G),
+// su is in closure(K). Two references, neither using the engine's product or
+// searches.
+
+// By strings: every string of L(G || H) up to a length bound, run on the
+// component automata themselves (an event outside a component's alphabet
+// leaves it where it is). closure(K) is the set of those strings with a
+// marked extension inside the bound. With N at most the product of the
+// component sizes (a bound on the reachable product states), a shortest
+// counterexample has |s| <= N - 1, and a string in closure(K) has a marked
+// extension of length <= N - 1, so strings up to 2N - 1 decide every s with
+// |s| <= N - 1 and every su exactly.
+struct ByStrings {
+  std::vector<const Automaton*> comps;
+  std::size_t plants = 0;
+  std::vector<std::string> names;  // the global alphabet, sorted
+  std::vector<bool> uncontrollable;
+  std::size_t depth = 0;           // N - 1
+  std::set<std::vector<int>> closure_k;
+
+  // Steps every component on names[e]; false if a plant (plants_only) or any
+  // component cannot.
+  bool step(std::vector<StateId>& q, int e, bool plants_only) const {
+    const std::size_t n = plants_only ? plants : comps.size();
+    for (std::size_t c = 0; c < n; ++c) {
+      const auto id = comps[c]->events().find(names[e]);
+      if (!id) continue;
+      const StateId t = comps[c]->successor(q[c], *id);
+      if (t == kNoState) return false;
+      q[c] = t;
+    }
+    return true;
+  }
+  std::optional<std::vector<StateId>> run(const std::vector<int>& w, bool plants_only) const {
+    std::vector<StateId> q;
+    for (const Automaton* a : comps) q.push_back(a->initial());
+    for (int e : w) {
+      if (!step(q, e, plants_only)) return std::nullopt;
+    }
+    return q;
+  }
+  bool marked(const std::vector<StateId>& q) const {
+    for (std::size_t c = 0; c < comps.size(); ++c) {
+      if (!comps[c]->marked(q[c])) return false;
+    }
+    return true;
+  }
+  // Visits every extension of w in L(G || H) up to `left` more events; true
+  // if one is marked (then w goes into closure_k).
+  bool visit(const std::vector<StateId>& q, std::vector<int>& w, std::size_t left) {
+    bool co = marked(q);
+    if (left > 0) {
+      for (int e = 0; e < static_cast<int>(names.size()); ++e) {
+        std::vector<StateId> next = q;
+        if (!step(next, e, false)) continue;
+        w.push_back(e);
+        co = visit(next, w, left - 1) || co;
+        w.pop_back();
+      }
+    }
+    if (co) closure_k.insert(w);
+    return co;
+  }
+
+  ByStrings(const std::vector<const Automaton*>& p, const std::vector<const Automaton*>& h) : comps(p), plants(p.size()) {
+    comps.insert(comps.end(), h.begin(), h.end());
+    std::map<std::string, bool> ev;
+    std::size_t bound = 1;
+    for (const Automaton* a : comps) {
+      for (EventId e = 0; e < a->num_events(); ++e) ev[a->events().name(e)] = !a->events().controllable(e);
+      bound *= a->num_states();
+    }
+    for (const auto& [name, uc] : ev) names.push_back(name), uncontrollable.push_back(uc);
+    depth = bound - 1;
+    std::vector<int> w;
+    visit(*run({}, false), w, 2 * depth + 1);
+  }
+
+  // The definition, over every s in closure(K) with |s| <= N - 1. Fills the
+  // first counterexample found (s, u).
+  bool controllable(std::vector<int>* s_out = nullptr, int* u_out = nullptr) const {
+    for (const std::vector<int>& s : closure_k) {
+      if (s.size() > depth) continue;
+      for (int u = 0; u < static_cast<int>(names.size()); ++u) {
+        if (!uncontrollable[u]) continue;
+        std::vector<int> su = s;
+        su.push_back(u);
+        if (!run(su, true)) continue;  // su not in L(G)
+        if (closure_k.count(su)) continue;
+        if (s_out) *s_out = s, *u_out = u;
+        return false;
+      }
+    }
+    return true;
+  }
+  // Is (s, u) a counterexample by the definition?
+  bool is_counterexample(const std::vector<std::string>& s, const std::string& u) const {
+    std::vector<int> su;
+    for (const std::string& x : s) su.push_back(index(x));
+    if (!closure_k.count(su)) return false;
+    su.push_back(index(u));
+    return uncontrollable[su.back()] && run(su, true) && !closure_k.count(su);
+  }
+  int index(const std::string& x) const {
+    return static_cast<int>(std::find(names.begin(), names.end(), x) - names.begin());
+  }
+};
+
+// By states: the definition read on the map-based product above. A product
+// state stands for the strings reaching it; they are in closure(K) iff it is
+// coaccessible, and su is in L(G) but not in L(G || H) where a spec refuses a
+// plant-enabled u (the state is `bad`).
+bool controllable_by_states(const Naive& n) {
+  const std::vector<bool> co = coaccessible_within(n, std::vector<bool>(n.tuples.size(), true));
+  for (std::size_t s = 0; s < n.tuples.size(); ++s) {
+    if (!co[s]) continue;
+    if (n.bad[s]) return false;
+    for (const auto& e : n.out[s]) {
+      if (e.uncontrollable && !co[e.target]) return false;
+    }
+  }
+  return true;
+}
+
+// check_specification's verdict against the string reference, both ways, on
+// every random instance whose product bound is small enough to enumerate
+// (and the state reference against it too).
+TEST(CheckProperties, ControllableAgreesWithTheDefinitionOverStrings) {
+  int compared = 0, yes = 0, no = 0, into_blocking = 0;
+  for (std::uint64_t seed = 1; seed <= 20000; ++seed) {
+    const Instance inst = random_instance(seed, seed % 3 == 0);
+    const auto plants = inst.plant_ptrs();
+    const auto specs = inst.spec_ptrs();
+    std::size_t bound = 1;
+    for (const auto* a : plants) bound *= a->num_states();
+    for (const auto* a : specs) bound *= a->num_states();
+    if (bound > 5) continue;
+    const ByStrings ref(plants, specs);
+    std::vector<int> s;
+    int u = -1;
+    const bool want = ref.controllable(&s, &u);
+    // The two references agree with each other.
+    ASSERT_EQ(controllable_by_states(naive_product(plants, specs)), want) << "seed " << seed;
+    const CheckReport c = check_specification({plants, specs});
+    ASSERT_EQ(c.controllable, want) << "seed " << seed;
+    ++compared;
+    if (want) {
+      ++yes;
+      continue;
+    }
+    ++no;
+    // The escape leads into L(G || H) yet out of closure(K): a move into a
+    // blocking state, not a spec refusing u.
+    s.push_back(u);
+    into_blocking += ref.run(s, false).has_value();
+    ASSERT_TRUE(c.controllability_witness.has_value()) << "seed " << seed;
+    EXPECT_TRUE(ref.is_counterexample(c.controllability_witness->word, c.controllability_witness->event))
+        << "seed " << seed << ": the engine's witness is not a counterexample";
+  }
+  // Both verdicts, and both kinds of escape, occur often.
+  EXPECT_GT(compared, 800);
+  EXPECT_GT(compared, 6000);  // 8431 with these seeds
+  EXPECT_GT(yes, 2000);
+  EXPECT_GT(no, 300);           // 643
+  EXPECT_GT(into_blocking, 50);  // 116
+}
+
+// The same verdict against the state reference on larger instances (product
+// bounds up to 20 states, two plants and two specs).
+TEST(CheckProperties, ControllableAgreesWithTheDefinitionOverStates) {
+  int yes = 0, no = 0;
+  for (std::uint64_t seed = 200000; seed < 210000; ++seed) {
+    const Instance inst = random_instance(seed, seed % 2 == 0);
+    const Naive n = naive_product(inst.plant_ptrs(), inst.spec_ptrs());
+    const bool want = controllable_by_states(n);
+    const CheckReport c = check_specification({inst.plant_ptrs(), inst.spec_ptrs()});
+    ASSERT_EQ(c.controllable, want) << "seed " << seed;
+    (want ? yes : no)++;
+  }
+  EXPECT_GT(yes, 2000);
+  EXPECT_GT(no, 400);  // 880 with these seeds
 }
 
 TEST(MinimizeProperties, EquivalentAndNoTwoStatesEquivalent) {
