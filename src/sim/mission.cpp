@@ -20,6 +20,7 @@
 #include "des/synthesis.h"
 #include "mission/message_shadow.h"
 #include "mission/supervisor.h"
+#include "sim/string_in_language.h"
 #include "vehicle/integrator.h"
 
 namespace shoal::sim {
@@ -732,19 +733,8 @@ MissionResult Executive::run() {
   r_.simulated_seconds = double(k) * h;
   r_.mission_time = r_.simulated_seconds;
   if (r_.outcome.empty()) r_.outcome = "duration reached before the area was covered";
-  // The leader's event string against its specification H (events outside
-  // H's alphabet are self-looped, as in the synthesis).
-  const des::Automaton& H = s_.leader_spec;
-  des::StateId q = H.initial();
-  bool in = q != des::kNoState;
-  for (const std::string& e : r_.leader_string) {
-    if (!in) break;
-    const auto id = H.events().find(e);
-    if (!id) continue;
-    q = H.successor(q, *id);
-    in = q != des::kNoState;
-  }
-  r_.leader_string_in_spec = in;
+  // The leader's event string against its specification H.
+  r_.leader_string_in_spec = string_in_language(s_.leader_spec, r_.leader_string);
   return r_;
 }
 

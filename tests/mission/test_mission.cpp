@@ -6,8 +6,10 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "des/builder.h"
 #include "des/model_io.h"
 #include "sim/mission.h"
 #include "vehicle/params_io.h"
@@ -17,6 +19,9 @@
 #include "report/coverage.h"
 #include "scenario/scenario_io.h"
 #include "sim/mission_setup.h"
+#include "sim/string_in_language.h"
+#include "support/sampled_coverage.h"
+#include "vehicle/vehicle.h"
 
 namespace shoal::sim {
 namespace {
@@ -227,24 +232,36 @@ TEST(Mission, ALeaderStillGatheringAtItsLaneEndWaitsThere) {
 namespace shoal::sim {
 namespace {
 
+// A mission's tracks and the scenario's area and obstacles, as the report
+// module takes them.
+struct CoverageInput {
+  std::vector<report::Point> area;
+  std::vector<report::Circle> circles;
+  std::vector<std::vector<report::Point>> polygons;
+  std::vector<report::Polyline> tracks;
+};
+
+CoverageInput coverage_input(const scenario::Scenario& s, const MissionResult& r) {
+  CoverageInput in;
+  for (const auto& p : s.area.polygon) in.area.push_back({p.x(), p.y()});
+  for (const auto& o : s.obstacles) {
+    if (const auto* c = std::get_if<guidance::Circle>(&o)) {
+      in.circles.push_back({c->center.x(), c->center.y(), c->radius});
+    } else {
+      in.polygons.emplace_back();
+      for (const auto& p : std::get<guidance::ConvexPolygon>(o).vertices) in.polygons.back().push_back({p.x(), p.y()});
+    }
+  }
+  in.tracks.resize(r.names.size());
+  for (const auto& smp : r.samples) in.tracks[smp.vehicle].points.push_back({smp.x.x, smp.x.y});
+  return in;
+}
+
 // Coverage as `shoal run` computes it: every vehicle's track, every sample,
 // rasterized with the scenario's swath on 1 m cells.
 double coverage(const scenario::Scenario& s, const MissionResult& r) {
-  std::vector<report::Point> area;
-  for (const auto& p : s.area.polygon) area.push_back({p.x(), p.y()});
-  std::vector<report::Circle> circles;
-  std::vector<std::vector<report::Point>> polygons;
-  for (const auto& o : s.obstacles) {
-    if (const auto* c = std::get_if<guidance::Circle>(&o)) {
-      circles.push_back({c->center.x(), c->center.y(), c->radius});
-    } else {
-      polygons.emplace_back();
-      for (const auto& p : std::get<guidance::ConvexPolygon>(o).vertices) polygons.back().push_back({p.x(), p.y()});
-    }
-  }
-  std::vector<report::Polyline> tracks(r.names.size());
-  for (const auto& smp : r.samples) tracks[smp.vehicle].points.push_back({smp.x.x, smp.x.y});
-  return report::covered_share(area, circles, polygons, tracks, s.sensors.swath_width, 1.0);
+  const CoverageInput in = coverage_input(s, r);
+  return report::covered_share(in.area, in.circles, in.polygons, in.tracks, s.sensors.swath_width, 1.0);
 }
 
 bool in_order(const MissionResult& r, int vehicle, const std::vector<std::vector<std::string>>& steps) {
@@ -273,6 +290,7 @@ TEST(Mission, ThePapersDefaultScenarioEndToEnd) {
               r.simulated_seconds / r.wall_seconds);
   EXPECT_TRUE(r.completed) << r.outcome;
   EXPECT_GE(covered, 0.95);
+  EXPECT_LE(covered, 1.0);
   EXPECT_GE(r.min_separation, 3.0);
   EXPECT_GE(r.min_clearance, s.detour_clearance);
   EXPECT_EQ(r.violations, 0);
@@ -326,6 +344,170 @@ TEST(Mission, AnObstacleWithNoFeasibleDetourEndsInALoggedOutcome) {
   bool reasons = false;
   for (const auto& e : r.events) reasons = reasons || e.note.find("no detour on the") != std::string::npos;
   EXPECT_TRUE(reasons);
+}
+
+// The covered share of the default mission's tracks against an independent
+// estimate (support/sampled_coverage.h: a lattice of 0.7 m anchored at the
+// origin, every segment stamped with the exact distance), both ways: the
+// two measure the same area at different resolutions, so they agree within
+// the resolution (0.06 % apart here; 0.4 % allowed), and a miscount either
+// way shows: cells counted twice, or a swath 10 % too narrow (96.1 %).
+TEST(Mission, DefaultScenarioCoverageAgreesWithAnIndependentRaster) {
+  const scenario::Scenario s = scenario::default_scenario();
+  const MissionResult r = run_mission(mission_setup(s));
+  ASSERT_TRUE(r.completed) << r.outcome;
+  const CoverageInput in = coverage_input(s, r);
+  const double ours = report::covered_share(in.area, in.circles, in.polygons, in.tracks, s.sensors.swath_width, 1.0);
+  const double reference = test::sampled_covered_share(in.area, in.circles, in.polygons, in.tracks, s.sensors.swath_width, 0.7);
+  std::printf("covered: %.4f (1 m cells), reference %.4f (0.7 m lattice)\n", ours, reference);
+  EXPECT_NEAR(ours, reference, 0.004);
+  EXPECT_GT(reference, 0.9);
+  EXPECT_LT(reference, 0.999);  // the corners of the U-turns stay uncovered
+}
+
+// The feedback terms of every law are saturated at F_s and G_s (paper eq. 4):
+// over the whole default mission, every command less its model-based
+// feedforward stays within the saturation levels. The feedforward
+// F_c = d_u(u, v) of every law and G_c = d_r(u, v, r) of the keeping and
+// gathering laws are read back from the recorded state; path following's
+// G_c also holds an estimate of m_r (beta'' - psi_F''), not recorded, so its
+// torque is left out. W and S command no thrust at all.
+TEST(Mission, DefaultScenarioFeedbackStaysWithinTheSaturationLevels) {
+  const scenario::Scenario s = scenario::default_scenario();
+  const MissionSetup setup = mission_setup(s);
+  const MissionResult r = run_mission(setup);
+  ASSERT_TRUE(r.completed) << r.outcome;
+  const double F_s = setup.gains.saturation.force, G_s = setup.gains.saturation.torque;
+  double worst_force = 0, worst_torque = 0;
+  std::size_t forces = 0, torques = 0, at_force_limit = 0, at_torque_limit = 0, over_force = 0, over_torque = 0;
+  std::string first_force, first_torque;
+  const auto where = [&](const VehicleSample& smp, const std::string& mode, const char* what, double v) {
+    return fmt::format("{} in {} at {:.1f} s: {} {:.1f}", r.names[smp.vehicle], mode, smp.period * r.h, what, v);
+  };
+  for (const auto& smp : r.samples) {
+    const std::string& mode = r.mode_of_state[smp.vehicle][smp.sup_state];
+    if (mode == "W" || mode == "S") continue;
+    const vehicle::Params& p = setup.fleet[smp.vehicle].params;
+    const double force = std::abs(smp.u.F - vehicle::d_u(p, smp.x.u, smp.x.v));
+    worst_force = std::max(worst_force, force);
+    at_force_limit += force > F_s - 1e-6;
+    ++forces;
+    if (force > F_s + 1e-9) {
+      ++over_force;
+      if (first_force.empty()) first_force = where(smp, mode, "|F - F_c|", force);
+    }
+    const bool follower_law = smp.vehicle > 0 && (mode == "KLF" || mode == "KRF" || mode == "G");
+    if (!follower_law) continue;
+    const double torque = std::abs(smp.u.G - vehicle::d_r(p, smp.x.u, smp.x.v, smp.x.r));
+    worst_torque = std::max(worst_torque, torque);
+    at_torque_limit += torque > G_s - 1e-6;
+    ++torques;
+    if (torque > G_s + 1e-9) {
+      ++over_torque;
+      if (first_torque.empty()) first_torque = where(smp, mode, "|G - G_c|", torque);
+    }
+  }
+  std::printf("feedback: |F - F_c| <= %.1f N over %zu samples (%zu at F_s), |G - G_c| <= %.1f N m over %zu (%zu at G_s)\n",
+              worst_force, forces, at_force_limit, worst_torque, torques, at_torque_limit);
+  EXPECT_EQ(over_force, 0u) << "first: " << first_force;
+  EXPECT_EQ(over_torque, 0u) << "first: " << first_torque;
+  // The limits are reached: the saturation is in play, not vacuous.
+  EXPECT_GT(at_force_limit, 0u);
+  EXPECT_GT(at_torque_limit, 0u);
+  EXPECT_GT(torques, 10000u);
+}
+
+// The leader plant without PFR --BR--> G: a border reached in the right
+// formation is not a move of this plant, so the supervisor refuses the BR
+// the executive fires at the end of every lane flown in PFR. The leader
+// alone (no followers to wait for): MFL, lane 1, BR, MFR, and from lane 2 on
+// it stays in PFR and flies the remaining lanes. Each refusal is logged and
+// counted: lanes - 2 of them.
+des::Automaton without_transition(const des::Automaton& a, const std::string& from, const std::string& event,
+                                  const std::string& to) {
+  des::AutomatonBuilder b(a.name(), a.source());
+  for (des::EventId e = 0; e < a.num_events(); ++e) b.add_event(a.events().name(e), a.events().controllable(e), 0);
+  for (des::StateId x = 0; x < a.num_states(); ++x) {
+    b.add_state(a.state_name(x), 0);
+    if (a.marked(x)) b.set_marked(x);
+  }
+  b.set_initial(a.initial(), 0);
+  int dropped = 0;
+  for (const des::Transition& t : a.transitions()) {
+    if (a.state_name(t.source) == from && a.events().name(t.event) == event && a.state_name(t.target) == to) {
+      ++dropped;
+      continue;
+    }
+    b.add_transition(t.source, t.event, t.target, 0);
+  }
+  EXPECT_EQ(dropped, 1) << from << " " << event << " " << to;
+  return b.build();
+}
+
+TEST(Mission, AnEventTheSupervisorRefusesIsLoggedAndCountedAsAViolation) {
+  MissionSetup s = small_mission();
+  s.obstacles.clear();
+  s.fleet.resize(1);
+  s.leader_plant = without_transition(s.leader_plant, "PFR", "BR", "G");
+  const std::size_t lanes = guidance::plan_lawnmower(s.survey).lanes.size();
+  ASSERT_GE(lanes, 3u);
+  const MissionResult r = run_mission(s);
+  EXPECT_TRUE(r.completed) << r.outcome;
+  std::vector<std::string> refused;
+  for (const auto& e : r.events) {
+    if (e.note.rfind("REFUSED", 0) != 0) continue;
+    EXPECT_EQ(e.event, "BR");
+    EXPECT_EQ(e.before, e.after);  // the supervisor did not move
+    refused.push_back(e.note);
+  }
+  ASSERT_EQ(refused.size(), lanes - 2);
+  EXPECT_EQ(r.violations, static_cast<int>(lanes - 2));
+  for (std::size_t k = 0; k < refused.size(); ++k) {
+    EXPECT_EQ(refused[k], "REFUSED (not possible in the plant state): end of lane " + std::to_string(k + 2));
+  }
+  // The refused events are not in the leader's string: MFL BR MFR.
+  EXPECT_EQ(r.leader_string, (std::vector<std::string>{"MFL", "BR", "MFR"}));
+  EXPECT_TRUE(r.leader_string_in_spec);
+}
+
+// The leader-string check (sim/string_in_language.h) both ways, on the
+// leader's specification: inside L(H), leaving it, events outside H's
+// alphabet self-looped.
+TEST(LeaderString, InAndOutOfTheLeaderSpecification) {
+  const des::Automaton H = des::read_automaton(src("models/des/leader_spec.yaml"));
+  using W = std::vector<std::string>;
+  EXPECT_TRUE(string_in_language(H, W{}));
+  EXPECT_TRUE(string_in_language(H, W{"MFL", "BR", "MFR", "OD", "ROA", "FSD", "MFR", "BR"}));
+  EXPECT_TRUE(string_in_language(H, W{"MFL", "OD", "LOA", "FSD", "MFL"}));
+  EXPECT_FALSE(string_in_language(H, W{"MFR"}));               // the mission starts in the left formation
+  EXPECT_FALSE(string_in_language(H, W{"MFL", "BR", "MFL"}));  // after the border: right
+  EXPECT_FALSE(string_in_language(H, W{"MFL", "OD", "ROA", "FSD", "MFL"}));  // bypassed right: MR, not MFL
+  EXPECT_FALSE(string_in_language(H, W{"MFL", "BR", "MFR", "MFR"}));         // the first step that leaves decides
+  EXPECT_FALSE(string_in_language(H, W{"MFL", "wait", "BR"}));  // wait is H's, and H allows it nowhere
+  // An event H does not declare leaves it where it is.
+  des::AutomatonBuilder b("small", "");
+  const des::EventId a = b.add_event("a", true, 0);
+  b.add_event("b", true, 0);
+  b.add_state("x", 0);
+  b.add_state("y", 0);
+  b.set_initial(0, 0);
+  b.add_transition(0, a, 1, 0);
+  const des::Automaton small = b.build();
+  EXPECT_TRUE(string_in_language(small, W{"zz", "a", "zz"}));
+  EXPECT_FALSE(string_in_language(small, W{"zz", "a", "a"}));
+  EXPECT_FALSE(string_in_language(small, W{"b", "zz"}));
+}
+
+// The default mission's leader string is in L(H), and the flag the result
+// carries is the check on it; against a stricter H (the leader spec without
+// its right-formation border) the same string is not.
+TEST(LeaderString, DefaultMissionStringAgainstItsSpecificationAndAStricterOne) {
+  const MissionSetup setup = mission_setup(scenario::default_scenario());
+  const MissionResult r = run_mission(setup);
+  ASSERT_GT(r.leader_string.size(), 10u);
+  EXPECT_TRUE(r.leader_string_in_spec);
+  EXPECT_TRUE(string_in_language(setup.leader_spec, r.leader_string));
+  EXPECT_FALSE(string_in_language(without_transition(setup.leader_spec, "PFR", "BR", "G1"), r.leader_string));
 }
 
 }  // namespace
