@@ -8,6 +8,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli/cli_util.h"
 
@@ -39,8 +40,11 @@ TEST(Cli, MainJobPrintsTheFourteenStateSupervisor) {
 TEST(Cli, JsonOutputParsesAsOneDocument) {
   Outcome r = run("des synth --json --plant " + model("leader_plant.yaml") + " --spec " + model("leader_spec.yaml"));
   EXPECT_EQ(r.code, 0);
-  EXPECT_EQ(r.out.front(), '{');
-  EXPECT_NE(r.out.find("\"states\": 14"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);  // throws (and fails) unless exactly one document
+  ASSERT_TRUE(j.is_object()) << r.out;
+  EXPECT_EQ(j["supervisor"]["states"], 14) << r.out;
+  EXPECT_EQ(j["supervisor"]["transitions"], 20) << r.out;
+  EXPECT_EQ(j["supervisor"]["empty"], false) << r.out;
 }
 
 TEST(Cli, HelpOnEverySubcommandExitsZero) {
@@ -96,7 +100,10 @@ TEST(Cli, SynthWritesASupervisorThatTableReadsBack) {
   Outcome t = run("des table " + out.string() + " --plant " + model("leader_plant.yaml") +
               " --events MFL,MFR,FL,wait,ROA,LOA,ML,MR --json");
   ASSERT_EQ(t.code, 0) << t.err;
-  EXPECT_NE(t.out.find("\"state\": 14"), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(t.out);
+  ASSERT_EQ(j["phi"]["rows"].size(), 14u) << t.out;  // one row per supervisor state, Table I's 14
+  EXPECT_EQ(j["phi"]["rows"][13]["state"], 14) << t.out;
+  EXPECT_EQ(j["phi"]["events"].size(), 8u) << t.out;
 }
 
 TEST(Cli, CheckReportsACounterexample) {
@@ -125,14 +132,17 @@ TEST(CliRun, DefaultMissionWritesTheResultFolder) {
     EXPECT_GT(fs::file_size(out / f), 100u) << f;
   }
   std::ifstream in(out / "summary.json");
-  const std::string summary((std::istreambuf_iterator<char>(in)), {});
-  EXPECT_NE(summary.find("\"supervisor_violations\": 0"), std::string::npos);
-  EXPECT_NE(summary.find("\"leader_string_in_spec\": true"), std::string::npos);
-  EXPECT_NE(summary.find("\"covered_share\""), std::string::npos);
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["supervisor_violations"], 0);
+  EXPECT_EQ(summary["leader_string_in_spec"], true);
+  // A share: the default mission covers 97.1 % (tests/mission), at most all of it.
+  EXPECT_GE(summary["covered_share"].get<double>(), 0.95);
+  EXPECT_LE(summary["covered_share"].get<double>(), 1.0);
   // The echoed scenario runs again to the same outcome.
   Outcome again = run("run --quiet --json " + (out / "scenario.yaml").string() + " --out " + scratch("run_echo").string());
   ASSERT_EQ(again.code, 0) << again.err;
-  EXPECT_NE(again.out.find("\"outcome\": \"area covered\""), std::string::npos);
+  const nlohmann::json echo = nlohmann::json::parse(again.out);
+  EXPECT_EQ(echo["outcome"], "area covered") << again.out;
 }
 
 TEST(CliRun, UncontrollableSpecificationStopsWithTheCounterexampleAndNoFolder) {

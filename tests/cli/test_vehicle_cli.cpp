@@ -13,6 +13,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli/cli_util.h"
 
@@ -27,13 +28,9 @@ Outcome shoal(const std::string& args) { return shoal::test::run_shoal(args); }
 
 const std::string kVehicle = std::string(SHOAL_SOURCE_DIR) + "/models/vehicles/paper_auv.yaml";
 
-// The number after "key": inside the "final" object of the output.
+// The number `key` of the "final" object of the output, parsed as JSON.
 double final_value(const std::string& out, const std::string& key) {
-  const std::size_t f = out.find("\"final\"");
-  if (f == std::string::npos) return NAN;
-  const std::size_t k = out.find("\"" + key + "\":", f);
-  if (k == std::string::npos) return NAN;
-  return std::strtod(out.c_str() + k + key.size() + 3, nullptr);
+  return nlohmann::json::parse(out).at("final").at(key).get<double>();
 }
 
 TEST(VehicleCli, StepPrintsTheFinalStateAsJson) {
@@ -41,14 +38,15 @@ TEST(VehicleCli, StepPrintsTheFinalStateAsJson) {
   // k = -X_uu / m_u = 30.3 / 2434, checkable by hand.
   const Outcome r = shoal("vehicle step --vehicle " + kVehicle + " --force 0 --torque 0 --duration 10 --state 0,0,0,1.5,0,0");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out.front(), '{');
+  const nlohmann::json j = nlohmann::json::parse(r.out);
   const double k = 30.3 / 2434, u0 = 1.5;
   EXPECT_NEAR(final_value(r.out, "u"), u0 / (1 + k * u0 * 10), 1e-9) << r.out;
   EXPECT_NEAR(final_value(r.out, "x"), std::log(1 + k * u0 * 10) / k, 1e-8) << r.out;
   EXPECT_EQ(final_value(r.out, "v"), 0);
-  EXPECT_NE(r.out.find("\"stand_in\": true"), std::string::npos);
-  EXPECT_NE(r.out.find("\"torque\": 0.0"), std::string::npos);  // inputs echoed
-  EXPECT_NE(r.out.find("\"substeps\": 500"), std::string::npos);
+  EXPECT_EQ(j["vehicle"]["stand_in"], true);
+  EXPECT_EQ(j["input"]["torque"], 0.0);  // inputs echoed
+  EXPECT_EQ(j["input"]["duration"], 10.0);
+  EXPECT_EQ(j["integrator"]["substeps"], 500);
 }
 
 TEST(VehicleCli, UniformCurrentOption) {
