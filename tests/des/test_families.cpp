@@ -121,7 +121,7 @@ INSTANTIATE_TEST_SUITE_P(DISABLED_Large, LibfaudesRow, testing::ValuesIn(kLargeR
 TEST(LibfaudesCsv, TheTableAboveIsTheMeasuredCsv) {
   const std::string path = test::shared_dir() + "/reference/des/bench/libfaudes-supcon-measured.csv";
   std::ifstream in(path);
-  if (!in) GTEST_SKIP() << "no " << path;
+  ASSERT_TRUE(in) << path << " missing";  // reference data the run needs (../shared)
   std::map<std::string, std::vector<std::string>> csv;
   std::string line;
   while (std::getline(in, line)) {

@@ -397,7 +397,8 @@ TEST(SharedEvents, FirstProposalBlocksTheLeaderAfterLL) {
   // W, OA and S: once the follower loses its leader, the leader's next
   // message is blocked, and the composition with the leader blocks.
   const std::string path = test::shared_dir() + "/reference/des/follower_plant.yaml";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not available";
+  // Reference data the run needs (../shared): missing, the test fails.
+  ASSERT_TRUE(std::filesystem::exists(path)) << path << " missing";
   const Automaton proposal = read_automaton(path);
   ASSERT_FALSE(proposal.events().find("BR"));
   const Automaton leader = leader_supervisor();
