@@ -1,4 +1,9 @@
 // Automaton, builder, composition, structural operations, languages, minimization.
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "des/builder.h"
@@ -116,13 +121,91 @@ transitions: [e b1 f, f c e]
   }
 }
 
+// The composition by its definition, over every tuple of component states:
+// an event moves every component that has it in its alphabet (all must be
+// able to), and leaves the others where they are. Reachability from the
+// initial tuple then gives the expected states, transitions and marking.
+struct BruteForceParallel {
+  std::set<std::vector<StateId>> states;
+  std::set<std::tuple<std::vector<StateId>, std::string, std::vector<StateId>>> transitions;
+  std::set<std::vector<StateId>> marked;
+};
+
+BruteForceParallel brute_force_parallel(const std::vector<const Automaton*>& comps) {
+  std::set<std::string> names;
+  for (const Automaton* a : comps) {
+    for (EventId e = 0; e < a->num_events(); ++e) names.insert(a->events().name(e));
+  }
+  BruteForceParallel out;
+  std::vector<std::vector<StateId>> todo{{}};
+  for (const Automaton* a : comps) todo.back().push_back(a->initial());
+  out.states.insert(todo.back());
+  while (!todo.empty()) {
+    const std::vector<StateId> q = todo.back();
+    todo.pop_back();
+    bool m = true;
+    for (std::size_t c = 0; c < comps.size(); ++c) m = m && comps[c]->marked(q[c]);
+    if (m) out.marked.insert(q);
+    for (const std::string& name : names) {
+      std::vector<StateId> next = q;
+      bool ok = true;
+      for (std::size_t c = 0; c < comps.size() && ok; ++c) {
+        const auto e = comps[c]->events().find(name);
+        if (!e) continue;
+        // Every transition of the component, searched: no successor() call.
+        bool found = false;
+        for (const Transition& t : comps[c]->transitions()) {
+          if (t.source == q[c] && t.event == *e) next[c] = t.target, found = true;
+        }
+        ok = found;
+      }
+      if (!ok) continue;
+      out.transitions.insert({q, name, next});
+      if (out.states.insert(next).second) todo.push_back(next);
+    }
+  }
+  return out;
+}
+
 TEST(Parallel, MatchesBruteForceOnMachinesAndBuffers) {
-  // Two independent machines: the product is the full 3 x 3 grid.
   Automaton m1 = test::machine(1);
   Automaton m2 = test::machine(2);
-  Composition c = parallel({&m1, &m2});
-  EXPECT_EQ(c.automaton.num_states(), 9u);
-  EXPECT_EQ(c.automaton.num_transitions(), 24u);  // Wonham's small factory plant: 9 / 24
+  // A one-slot buffer between them: m1 puts (b1), m2 takes (a2).
+  Automaton buf = yaml(R"(
+states: [E, F]
+initial: E
+marked: [E]
+events: {b1: uncontrollable, a2: controllable}
+transitions: [E b1 F, F a2 E]
+)");
+  const std::vector<std::vector<const Automaton*>> cases = {{&m1, &m2}, {&m1, &buf}, {&m1, &m2, &buf}};
+  for (const auto& comps : cases) {
+    SCOPED_TRACE(comps.size() == 2 && comps[1] == &m2 ? "m1 || m2" : comps.size() == 2 ? "m1 || buffer" : "m1 || m2 || buffer");
+    const Composition c = parallel(comps);
+    const BruteForceParallel want = brute_force_parallel(comps);
+    const std::size_t k = comps.size();
+    const Automaton& p = c.automaton;
+    auto tuple = [&](StateId s) {
+      return std::vector<StateId>(c.component_states.begin() + std::ptrdiff_t(s * k),
+                                  c.component_states.begin() + std::ptrdiff_t((s + 1) * k));
+    };
+    BruteForceParallel got;
+    for (StateId s = 0; s < p.num_states(); ++s) {
+      got.states.insert(tuple(s));
+      if (p.marked(s)) got.marked.insert(tuple(s));
+    }
+    for (const Transition& t : p.transitions()) got.transitions.insert({tuple(t.source), p.events().name(t.event), tuple(t.target)});
+    EXPECT_EQ(got.states.size(), p.num_states());  // no tuple twice
+    EXPECT_EQ(got.states, want.states);
+    EXPECT_EQ(got.transitions, want.transitions);
+    EXPECT_EQ(got.marked, want.marked);
+    std::vector<StateId> initial;
+    for (const Automaton* a : comps) initial.push_back(a->initial());
+    EXPECT_EQ(tuple(p.initial()), initial);
+  }
+  // Wonham's small factory plant: the full 3 x 3 grid, 24 transitions.
+  EXPECT_EQ(parallel({&m1, &m2}).automaton.num_states(), 9u);
+  EXPECT_EQ(parallel({&m1, &m2}).automaton.num_transitions(), 24u);
 }
 
 TEST(Product, StrictProductBlocksPrivateEvents) {

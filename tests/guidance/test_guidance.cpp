@@ -326,23 +326,32 @@ TEST(Projection, QueriesDoNotAllocate) {
   spec.heading = 30 * kDeg;
   const auto lm = g::plan_lawnmower(spec);
   const Path& p = lm.path;
-  double sink = 0;
+  // What the queries return is checked too (after the counted loop): the
+  // frame coordinates of a point 0.3 m ahead and 1.1 m to the right of P(s)
+  // in the frame at s, and a projection at least as close as P(s).
+  const Vec2 offset(0.3, -1.1);
+  double frame_error = 0, projection_excess = -1e300, heading_error = 0;
   const long before = shoal::test::allocation_count();
   const auto t0 = std::chrono::steady_clock::now();
   int n = 0;
   double s_prev = 0;
   for (double s = 0; s < p.length(); s += 1.7, ++n) {
-    sink += p.position(s).x() + p.tangent(s).y() + p.heading(s) + p.curvature(s) + p.curvature_rate(s) + p.length();
-    const Vec2 q = p.position(s) + Vec2(0.3, -1.1);
-    sink += p.frame_at(q, s).y1;
+    const Vec2 t = p.tangent(s);
+    heading_error = std::max(heading_error, std::abs(std::remainder(p.heading(s) - std::atan2(t.y(), t.x()), 2 * M_PI)));
+    const Vec2 q = p.position(s) + offset;
+    const g::FrenetPoint fr = p.frame_at(q, s);
+    frame_error = std::max({frame_error, std::abs(fr.s1 - offset.dot(t)), std::abs(fr.y1 - offset.dot(Vec2(-t.y(), t.x())))});
     const auto f = p.project(q, s_prev, 10);
-    sink += f.s;
+    projection_excess = std::max(projection_excess, (p.position(f.s) - q).norm() - offset.norm());
     s_prev = f.s;
   }
   const auto t1 = std::chrono::steady_clock::now();
   const long after = shoal::test::allocation_count();
   EXPECT_EQ(after - before, 0) << "queries allocated";
-  EXPECT_TRUE(std::isfinite(sink));
+  EXPECT_GT(n, 100);
+  EXPECT_LT(frame_error, 1e-9);
+  EXPECT_LT(heading_error, 1e-9);
+  EXPECT_LT(projection_excess, 1e-6);
   record("query_batch_microseconds_per_sample",
          std::chrono::duration<double, std::micro>(t1 - t0).count() / n);
 }

@@ -4,7 +4,6 @@
 
 #include <cairo.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -17,6 +16,7 @@
 #include "des/input_error.h"
 #include "report/coverage.h"
 #include "report/figure.h"
+#include "support/sampled_coverage.h"
 
 namespace shoal::report {
 namespace {
@@ -223,8 +223,13 @@ TEST(ReportCoverage, RefusesBadInput) {
 }
 
 // 10 vehicles x 10^5 samples (h = 0.2 s at 1.5 m/s) over a 2 km square,
-// swath 40 m, lanes with a slow weave and 1 cm jitter.
-TEST(ReportCoverage, ManyLongTracksAreFast) {
+// swath 40 m, lanes with a slow weave and 1 cm jitter: the chord merging of
+// mark_chain at scale, against the independent lattice estimate of
+// support/sampled_coverage.h (4 m pitch, every segment stamped). The
+// lanes' swaths touch, so what stays uncovered is the weave's strips along
+// the left and right borders and the corners of the turns: a share a little
+// under 1 that both must agree on.
+TEST(ReportCoverage, ManyLongTracksAgreeWithAnIndependentRaster) {
   const Area area = rect(0, 0, 2000, 2000);
   std::vector<Polyline> tracks(10);
   std::mt19937_64 rng(3);
@@ -239,12 +244,13 @@ TEST(ReportCoverage, ManyLongTracksAreFast) {
       if (y > 1980 || y < 20) dir = -dir, x += 400;
     }
   }
-  const auto t0 = std::chrono::steady_clock::now();
   const double s = covered_share(area, {}, {}, tracks, 40.0);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("[ measure  ] 1e6 segments, swath 40 m, 4e6 cells: %.3f s, share %.4f\n", secs, s);
-  EXPECT_GT(s, 0.5);
-  EXPECT_LT(secs, 30.0);  // generous: a shared 2-core machine
+  const double reference = shoal::test::sampled_covered_share(area, {}, {}, tracks, 40.0, 4.0);
+  std::printf("[ measure  ] 1e6 segments, swath 40 m, 4e6 cells: share %.5f, reference (4 m lattice) %.5f\n", s,
+              reference);
+  EXPECT_NEAR(s, reference, 0.0005);  // 0.99903 and 0.99920
+  EXPECT_LT(s, 0.9998);               // about 4000 m2 stay uncovered
+  EXPECT_GT(s, 0.998);
 }
 
 // ---------------------------------------------------------------- figure

@@ -2,7 +2,6 @@
 // physical checks the reference asks of any coefficient set, the current
 // convention, and the vehicle file's refusals.
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -526,18 +525,6 @@ TEST(CurrentFile, KindsParseAndBadOnesAreRefusedWithTheirLine) {
       EXPECT_NE(std::string(e.what()).find(c.must_mention), std::string::npos) << e.what();
     }
   }
-}
-
-TEST(Integrator, StepCost) {
-  // Printed, not asserted: timing depends on the machine and its load.
-  const vh::Integrator integ(paper());
-  vh::State s{0, 0, 0, 1.5, 0, 0};
-  const int n = 200000;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < n; ++k) s = integ.advance(s, {68.175, (k % 100 < 50) ? 50.0 : -50.0}, kH);
-  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / n;
-  std::printf("  one 0.2 s control period (10 RK4 sub-steps, still water): %.3f us (final u = %.3f)\n", us, s.u);
-  EXPECT_TRUE(std::isfinite(s.x));
 }
 
 }  // namespace
