@@ -417,12 +417,7 @@ TEST(Mission, DefaultScenarioFeedbackStaysWithinTheSaturationLevels) {
   EXPECT_GT(torques, 10000u);
 }
 
-// The leader plant without PFR --BR--> G: a border reached in the right
-// formation is not a move of this plant, so the supervisor refuses the BR
-// the executive fires at the end of every lane flown in PFR. The leader
-// alone (no followers to wait for): MFL, lane 1, BR, MFR, and from lane 2 on
-// it stays in PFR and flies the remaining lanes. Each refusal is logged and
-// counted: lanes - 2 of them.
+// A copy of `a` without its transition from --event--> to.
 des::Automaton without_transition(const des::Automaton& a, const std::string& from, const std::string& event,
                                   const std::string& to) {
   des::AutomatonBuilder b(a.name(), a.source());
@@ -444,6 +439,12 @@ des::Automaton without_transition(const des::Automaton& a, const std::string& fr
   return b.build();
 }
 
+// The leader plant without PFR --BR--> G: a border reached in the right
+// formation is not a move of this plant, so the supervisor refuses the BR
+// the executive fires at the end of every lane flown in PFR. The leader
+// alone (no followers to wait for): MFL, lane 1, BR, MFR, and from lane 2 on
+// it stays in PFR and flies the remaining lanes. Each refusal is logged and
+// counted: lanes - 2 of them.
 TEST(Mission, AnEventTheSupervisorRefusesIsLoggedAndCountedAsAViolation) {
   MissionSetup s = small_mission();
   s.obstacles.clear();
