@@ -22,6 +22,7 @@
 #include "mission/message_shadow.h"
 #include "mission/reliable.h"
 #include "mission/supervisor.h"
+#include "sim/string_in_language.h"
 #include "vehicle/integrator.h"
 
 namespace shoal::sim {
@@ -1030,19 +1031,9 @@ MissionResult Executive::run() {
   r_.min_clearance = r_.clearance.value;
   r_.mission_time = r_.simulated_seconds;
   if (r_.outcome.empty()) r_.outcome = "duration reached before the area was covered";
-  // The leader's event string against its specification H (events outside
-  // H's alphabet are self-looped, as in the synthesis).
-  const des::Automaton& H = s_.leader_spec;
-  des::StateId q = H.initial();
-  bool in = q != des::kNoState;
-  for (std::size_t i = 0; i < r_.leader_string.size() && in; ++i) {
-    const auto id = H.events().find(r_.leader_string[i]);
-    if (!id) continue;
-    q = H.successor(q, *id);
-    in = q != des::kNoState;
-    if (!in) r_.leader_string_leaves_at = static_cast<int>(i);
-  }
-  r_.leader_string_in_spec = in;
+  // The leader's event string against its specification H.
+  r_.leader_string_leaves_at = first_event_outside_language(s_.leader_spec, r_.leader_string);
+  r_.leader_string_in_spec = string_in_language(s_.leader_spec, r_.leader_string);
   for (const Auv& a : auv_) r_.final_states.push_back({a.sup->state_name(), a.sup->marked(), a.sup->events_to_marked()});
   return r_;
 }

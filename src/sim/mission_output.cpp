@@ -77,9 +77,11 @@ std::vector<Failure> mission_failures(const MissionResult& r, double min_separat
   if (!r.leader_string_in_spec) {
     const int i = r.leader_string_leaves_at;
     std::optional<double> t;
-    if (i >= 0 && i < static_cast<int>(r.leader_string_times.size())) t = r.leader_string_times[i];
+    const bool named = i >= 0 && i < static_cast<int>(r.leader_string.size()) &&
+                       i < static_cast<int>(r.leader_string_times.size());
+    if (named) t = r.leader_string_times[i];
     out.push_back({"outside_specification", t, {r.names.empty() ? std::string() : r.names[0]}, std::nullopt,
-                   i >= 0 ? fmt::format("the leader's event string leaves L(H) at event {} ('{}', t = {:.1f} s)", i + 1,
+                   named ? fmt::format("the leader's event string leaves L(H) at event {} ('{}', t = {:.1f} s)", i + 1,
                                         r.leader_string[i], t.value_or(0))
                           : std::string("the leader's event string is not in L(H)")}); 
   }
