@@ -165,8 +165,11 @@ std::string write_yaml(const Automaton& a) {
   }
   out += a.num_events() ? "]\nevents:\n" : "]\nevents: {}\n";
   for (EventId e = 0; e < a.num_events(); ++e) {
-    out += fmt::format("  {}: {}\n", quoted(a.events().name(e)),
-                       a.events().controllable(e) ? "controllable" : "uncontrollable");
+    // YAML limits an implicit key to 1024 characters: a longer name is
+    // written as an explicit key ("? name" then ": value").
+    const std::string key = quoted(a.events().name(e));
+    const char* status = a.events().controllable(e) ? "controllable" : "uncontrollable";
+    out += key.size() > 1000 ? fmt::format("  ? {}\n  : {}\n", key, status) : fmt::format("  {}: {}\n", key, status);
   }
   out += "transitions:\n";
   for (const Transition& t : a.transitions()) {
