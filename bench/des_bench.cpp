@@ -26,7 +26,7 @@
 #include <fmt/format.h>
 
 #include "des/families.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "des/model_io.h"
 #include "des/product.h"
 #include "des/synthesis.h"

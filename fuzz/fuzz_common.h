@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "des/automaton.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 
 namespace shoal::des::fuzz {
 

@@ -1,8 +1,14 @@
 # Modules, one library each; dependencies point one way (see docs/architecture.md).
+
+# The ground floor every module may use: the one input-error type, the strict
+# YAML key reader, angle helpers, the seeded random generator.
+add_library(shoal_common common/input_error.cpp common/key_reader.cpp)
+target_include_directories(shoal_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shoal_common PUBLIC fmt::fmt yaml-cpp)
+
 add_library(shoal_des
   des/automaton.cpp
   des/builder.cpp
-  des/input_error.cpp
   des/product.cpp
   des/graph_search.cpp
   des/operations.cpp
@@ -20,7 +26,7 @@ add_library(shoal_des
   des/families.cpp
 )
 target_include_directories(shoal_des PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shoal_des PUBLIC fmt::fmt PRIVATE yaml-cpp pugixml::pugixml)
+target_link_libraries(shoal_des PUBLIC shoal_common fmt::fmt PRIVATE yaml-cpp pugixml::pugixml)
 
 add_library(shoal_vehicle
   vehicle/vehicle.cpp
@@ -29,9 +35,9 @@ add_library(shoal_vehicle
   vehicle/params_io.cpp
 )
 target_include_directories(shoal_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# shoal_des only for shoal::InputError; yaml-cpp is public because params_io.h
-# takes a YAML::Node (scenario files embed a current description).
-target_link_libraries(shoal_vehicle PUBLIC Eigen3::Eigen yaml-cpp shoal_des PRIVATE fmt::fmt)
+# yaml-cpp is public because params_io.h takes a YAML::Node (scenario files
+# embed a current description).
+target_link_libraries(shoal_vehicle PUBLIC Eigen3::Eigen yaml-cpp shoal_common PRIVATE fmt::fmt)
 
 add_library(shoal_guidance
   guidance/path.cpp
@@ -41,7 +47,7 @@ add_library(shoal_guidance
 )
 target_include_directories(shoal_guidance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Boost is header-only here (Math: quadrature, root finding, Brent minima).
-target_link_libraries(shoal_guidance PUBLIC Eigen3::Eigen PRIVATE Boost::headers fmt::fmt)
+target_link_libraries(shoal_guidance PUBLIC Eigen3::Eigen shoal_common PRIVATE Boost::headers fmt::fmt)
 
 add_library(shoal_control
   control/gains.cpp
@@ -91,14 +97,13 @@ target_include_directories(shoal_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shoal_sim PUBLIC shoal_control shoal_mission shoal_scenario nlohmann_json::nlohmann_json)
 
 # Figures and summaries from what sim wrote; depends on nothing of the simulation.
-# shoal_des only for shoal::InputError.
 add_library(shoal_report
   report/figure.cpp
   report/coverage.cpp
   report/result_folder.cpp
 )
 target_include_directories(shoal_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shoal_report PUBLIC shoal_des PRIVATE PkgConfig::CAIRO fmt::fmt)
+target_link_libraries(shoal_report PUBLIC shoal_common PRIVATE PkgConfig::CAIRO fmt::fmt)
 
 # Scenario files: data model, loader, writer (echo), and built-in copies of the
 # shipped scenarios and the files they reference (regenerated whenever one of

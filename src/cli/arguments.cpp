@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "des/input_error.h"
+#include "common/input_error.h"
 
 #ifndef SHOAL_SOURCE_DIR
 #define SHOAL_SOURCE_DIR "."

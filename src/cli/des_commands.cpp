@@ -9,7 +9,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "des/checks.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "des/language.h"
 #include "des/minimize.h"
 #include "des/model_io.h"

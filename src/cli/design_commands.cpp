@@ -12,8 +12,8 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
-#include "control/key_reader.h"
-#include "des/input_error.h"
+#include "common/key_reader.h"
+#include "common/input_error.h"
 #include "design/certificate_io.h"
 #include "design/laws.h"
 #include "design/synthesis.h"
@@ -157,7 +157,7 @@ struct Loaded {
 Loaded load(const DesignOptions& o) {
   Loaded l;
   l.gains = control::load_gains(o.gains);
-  l.cert = ds::parse_certificate(control::read_text_file(o.gains, "gains file"), o.gains);
+  l.cert = ds::parse_certificate(read_text_file(o.gains, "gains file"), o.gains);
   // A certificate's files are relative to the gains file.
   const std::filesystem::path base = std::filesystem::path(o.gains).parent_path();
   const std::string v = o.vehicle_given || !l.cert ? o.vehicle : (base / l.cert->vehicle).string();

@@ -10,7 +10,7 @@
 
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"shoal: hybrid control of multi-AUV survey missions"};

@@ -12,7 +12,7 @@
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "control/gains.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "des/model_io.h"
 #include "guidance/lawnmower.h"
 #include "sim/follow.h"

@@ -12,7 +12,7 @@
 #include "cli/commands.h"
 #include "cli/exit_codes.h"
 #include "cli/output.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "des/model_io.h"
 #include "report/coverage.h"
 #include "report/figure.h"

@@ -10,7 +10,7 @@
 
 #include "cli/commands.h"
 #include "cli/output.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "vehicle/integrator.h"
 #include "vehicle/params_io.h"
 

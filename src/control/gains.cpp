@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include "control/key_reader.h"
+#include "common/key_reader.h"
 
 namespace shoal::control {
 
@@ -115,12 +115,5 @@ Gains parse_gains(const std::string& text, const std::string& path) {
   return g;
 }
 
-std::string read_text_file(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, fmt::format("cannot open {}", what));
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 }  // namespace shoal::control

@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "des/graph_search.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 
 namespace shoal::des {
 

@@ -24,7 +24,7 @@
 
 #include "des/builder.h"
 #include "des/formats.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 
 namespace shoal::des {
 

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "des/input_error.h"
+#include "common/input_error.h"
 
 namespace shoal::des {
 

@@ -5,7 +5,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include "control/key_reader.h"
+#include "common/key_reader.h"
 #include "design/laws.h"
 
 namespace shoal::design {
@@ -157,7 +157,7 @@ std::string box_echo(const UncertaintyBox& box) {
   return YAML::Dump(YAML::Load(out.c_str()));
 }
 
-Eigen::MatrixXd read_matrix(control::KeyReader& r, const std::string& key) {
+Eigen::MatrixXd read_matrix(KeyReader& r, const std::string& key) {
   const YAML::Node n = r.node()[key];
   r.mark_read(key);
   if (!n || !n.IsSequence()) r.fail(n ? n : r.node(), fmt::format("'{}' must be a list of rows", r.path_of(key)));
@@ -179,7 +179,7 @@ Eigen::MatrixXd read_matrix(control::KeyReader& r, const std::string& key) {
   return m;
 }
 
-Eigen::VectorXd read_vector(control::KeyReader& r, const std::string& key) {
+Eigen::VectorXd read_vector(KeyReader& r, const std::string& key) {
   const YAML::Node n = r.node()[key];
   if (!n || !n.IsSequence()) {
     r.mark_read(key);
@@ -189,7 +189,7 @@ Eigen::VectorXd read_vector(control::KeyReader& r, const std::string& key) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-std::vector<std::string> read_names(control::KeyReader& r, const std::string& key) {
+std::vector<std::string> read_names(KeyReader& r, const std::string& key) {
   const YAML::Node n = r.node()[key];
   r.mark_read(key);
   if (!n || !n.IsSequence()) r.fail(n ? n : r.node(), fmt::format("'{}' must be a list of names", r.path_of(key)));
@@ -198,7 +198,7 @@ std::vector<std::string> read_names(control::KeyReader& r, const std::string& ke
   return out;
 }
 
-LawCertificate read_law(control::KeyReader r, Law law) {
+LawCertificate read_law(KeyReader r, Law law) {
   LawCertificate c;
   c.law = law;
   c.valid = r.flag("valid");
@@ -239,7 +239,7 @@ LawCertificate read_law(control::KeyReader r, Law law) {
   c.rho = r.number("rho", 0, 1e9);
   c.absorbing = read_vector(r, "absorbing");
   {
-    control::KeyReader b = r.child("bounds");
+    KeyReader b = r.child("bounds");
     c.bounds = Eigen::VectorXd::Zero(n);
     for (Eigen::Index i = 0; i < n; ++i) c.bounds(i) = b.number(c.states[static_cast<std::size_t>(i)], 0, 1e9);
     b.done();
@@ -261,7 +261,7 @@ LawCertificate read_law(control::KeyReader r, Law law) {
   if (law == Law::gathering || c.window) c.periods = whole("periods", 0);
   if (law == Law::gathering) c.admissible_periods = whole("admissible_periods", -1);
   if (c.window) {
-    control::KeyReader t = r.child("transient");
+    KeyReader t = r.child("transient");
     c.transient = Eigen::VectorXd::Zero(n);
     for (Eigen::Index i = 0; i < n; ++i) c.transient(i) = t.number(c.states[static_cast<std::size_t>(i)], 0, 1e9);
     t.done();
@@ -299,9 +299,9 @@ std::string write_gains_file(const control::Gains& g, const CertificateFile& cer
 }
 
 std::optional<CertificateFile> parse_certificate(const std::string& text, const std::string& source) {
-  const YAML::Node root = control::load_yaml_text(text, source);
+  const YAML::Node root = load_yaml_text(text, source);
   if (!root.IsMap() || !root["certificate"]) return std::nullopt;
-  control::KeyReader r(source, root["certificate"], "certificate");
+  KeyReader r(source, root["certificate"], "certificate");
   CertificateFile f;
   r.mark_read("vehicle");
   r.mark_read("uncertainty");
@@ -311,7 +311,7 @@ std::optional<CertificateFile> parse_certificate(const std::string& text, const 
     r.fail(r.node(), "missing key 'certificate.vehicle' or 'certificate.uncertainty'");
   f.vehicle = r.node()["vehicle"].as<std::string>();
   f.uncertainty = r.node()["uncertainty"].as<std::string>();
-  control::KeyReader laws = r.child("laws");
+  KeyReader laws = r.child("laws");
   for (Law l : {Law::path_following, Law::formation, Law::avoidance, Law::gathering})
     f.laws.push_back(read_law(laws.child(law_name(l)), l));
   laws.done();

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "control/key_reader.h"
+#include "common/key_reader.h"
 #include "vehicle/params_io.h"
 
 namespace shoal::design {
@@ -73,12 +73,12 @@ vehicle::Params UncertaintyBox::corner(std::uint64_t mask) const {
 }
 
 UncertaintyBox load_uncertainty(const std::string& path, const vehicle::Params& nominal) {
-  return parse_uncertainty(control::read_text_file(path, "uncertainty file"), path, nominal);
+  return parse_uncertainty(read_text_file(path, "uncertainty file"), path, nominal);
 }
 
 UncertaintyBox parse_uncertainty(const std::string& text, const std::string& source, const vehicle::Params& nominal) {
-  using control::KeyReader;
-  KeyReader r(source, control::load_yaml_text(text, source), "");
+
+  KeyReader r(source, load_yaml_text(text, source), "");
   UncertaintyBox b;
   b.source = source;
   b.nominal = nominal;

@@ -9,7 +9,7 @@
 #include "control/avoidance.h"
 #include "control/formation.h"
 #include "control/gathering.h"
-#include "control/noise.h"
+#include "common/random.h"
 #include "control/path_following.h"
 #include "control/saturation.h"
 #include "guidance/path.h"
@@ -45,7 +45,7 @@ std::uint64_t run_seed(std::uint64_t seed, int run, int stream) {
   return splitmix64(splitmix64(seed) ^ splitmix64((static_cast<std::uint64_t>(run) << 2) | unsigned(stream)));
 }
 
-// mt19937_64 with the explicit bits-to-double mapping of control::BoundedNoise
+// mt19937_64 with the explicit bits-to-double mapping of BoundedNoise
 // (std::uniform_real_distribution is implementation defined), so a seed
 // replays the same verification on every platform.
 class Rng {
@@ -239,7 +239,7 @@ vehicle::State on_path(const guidance::Path& path, double s, double u, const veh
   return x;
 }
 
-control::PathErrors leader_errors(control::BoundedNoise& noise, const MeasurementBounds& b) {
+control::PathErrors leader_errors(BoundedNoise& noise, const MeasurementBounds& b) {
   // The leader's own errors, uniform within the bounds, drawn in this order.
   control::PathErrors w;
   w.s1 = noise.uniform(b.s1);
@@ -336,7 +336,7 @@ RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, cons
   const vehicle::Integrator leader_plant(model);  // the leader: the nominal vehicle, its own errors
   control::FormationKeeper keeper(model, g, slot);
   const vehicle::Integrator plant(d.plant);
-  control::BoundedNoise leader_noise(noise_seed);
+  BoundedNoise leader_noise(noise_seed);
 
   // Initial condition: the leader on its path at u_d; the follower at
   // s = s* + ds, theta = theta* + dtheta, course the leader's + dpsi (its
@@ -422,7 +422,7 @@ RunResult run_avoidance(const control::Gains& g, const UncertaintyBox& box, cons
   leader_law.set_nominal_speed(d.speed);
   const vehicle::Integrator leader_plant(model);
   const vehicle::Integrator plant(d.plant);
-  control::BoundedNoise leader_noise(noise_seed);
+  BoundedNoise leader_noise(noise_seed);
 
   // Initial condition in the certificate's coordinates (avoidance_model:
   // path following's on a straight detour, plus ds): the leader on its lane
@@ -554,7 +554,7 @@ RunResult run_gathering(const control::Gains& g, const UncertaintyBox& box, cons
   const vehicle::Integrator leader_plant(model);
   control::Gatherer gatherer(model, g, slot);
   const vehicle::Integrator plant(d.plant);
-  control::BoundedNoise leader_noise(noise_seed);
+  BoundedNoise leader_noise(noise_seed);
 
   // Initial condition: the leader on its lane at u_d; the follower at
   // (along, across) from the slot point, on the edge of the initial set,

@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "control/noise.h"
+#include "common/random.h"
 
 namespace shoal::mission {
 
@@ -54,7 +54,7 @@ class AcousticLink {
 
  private:
   LinkParams params_;
-  control::BoundedNoise rng_;
+  BoundedNoise rng_;
   std::vector<Message> slots_;
   std::vector<std::uint8_t> used_;
   std::uint64_t sent_ = 0, lost_ = 0, dropped_ = 0, out_of_range_ = 0;

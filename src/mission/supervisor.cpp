@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "des/product.h"
 
 namespace shoal::mission {

@@ -12,7 +12,7 @@
 #include <cairo.h>
 #include <fmt/format.h>
 
-#include "des/input_error.h"
+#include "common/input_error.h"
 
 namespace shoal::report {
 namespace {

@@ -12,7 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "des/formats.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "des/model_io.h"
 #include "scenario/builtin.h"
 #include "vehicle/params_io.h"

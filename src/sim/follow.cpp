@@ -3,7 +3,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "control/noise.h"
+#include "common/random.h"
 
 namespace shoal::sim {
 
@@ -15,7 +15,7 @@ FollowResult run_follow(const vehicle::Integrator& integrator, const control::Ga
   // The target starts where the vehicle projects onto the path.
   const double s0 = path.project(guidance::Vec2(start.x, start.y), 0.0, path.length()).s;
   control::PathFollower law(integrator.params(), gains, &path, s0);
-  control::BoundedNoise noise(o.seed);
+  BoundedNoise noise(o.seed);
   const double h = gains.h;
   const auto periods = static_cast<std::uint64_t>(std::floor(o.duration / h + 1e-9));
   if (o.record) r.samples.reserve(periods);

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "control/noise.h"
+#include "common/random.h"
 #include "control/saturation.h"
 
 namespace shoal::sim {
@@ -53,7 +53,7 @@ FormationResult run_formation(const vehicle::Integrator& integrator, const contr
                      2 * gains.gathering.handover_ds;
     if (keeping[i]) r.followers[i - 1].handover_time = 0;
   }
-  control::BoundedNoise noise(o.seed);
+  BoundedNoise noise(o.seed);
   const auto periods = static_cast<std::uint64_t>(std::floor(o.duration / h + 1e-9));
   if (o.record) {
     r.tracks.assign(n, {});

@@ -13,11 +13,11 @@
 #include "control/avoidance.h"
 #include "control/formation.h"
 #include "control/gathering.h"
-#include "control/noise.h"
+#include "common/random.h"
 #include "control/path_following.h"
 #include "control/saturation.h"
 #include "des/checks.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "des/synthesis.h"
 #include "mission/message_shadow.h"
 #include "mission/reliable.h"
@@ -242,7 +242,7 @@ class Executive {
   }
 
   const MissionSetup& s_;
-  control::BoundedNoise noise_, sensor_noise_;
+  BoundedNoise noise_, sensor_noise_;
   mission::AcousticLink link_;
   guidance::Lawnmower plan_;
   std::vector<Auv> auv_;

@@ -36,7 +36,7 @@ guidance::Vec2 nearest_boundary_point(const guidance::Obstacle& o, const guidanc
 }
 
 std::optional<Detection> sense(const vehicle::State& x, const std::vector<guidance::Obstacle>& obstacles,
-                               const RangeSensorParams& params, control::BoundedNoise& noise) {
+                               const RangeSensorParams& params, BoundedNoise& noise) {
   const guidance::Vec2 p(x.x, x.y);
   const double error = noise.uniform(params.range_noise);
   std::optional<Detection> best;

@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "control/noise.h"
+#include "common/random.h"
 #include "guidance/detour.h"
 #include "vehicle/vehicle.h"
 
@@ -30,6 +30,6 @@ guidance::Vec2 nearest_boundary_point(const guidance::Obstacle& o, const guidanc
 
 // The closest obstacle seen, if any. Draws one range error per call.
 std::optional<Detection> sense(const vehicle::State& x, const std::vector<guidance::Obstacle>& obstacles,
-                               const RangeSensorParams& params, control::BoundedNoise& noise);
+                               const RangeSensorParams& params, BoundedNoise& noise);
 
 }  // namespace shoal::sim

@@ -9,7 +9,7 @@
 #include "guidance/detour.h"
 #include "control/gains.h"
 #include "control/gathering.h"
-#include "control/key_reader.h"
+#include "common/key_reader.h"
 #include "control/saturation.h"
 #include "guidance/path.h"
 #include "sim/follow.h"
@@ -759,7 +759,7 @@ TEST(Gathering, FeedsTheLineOfSightsTurnRateForward) {
 TEST(Gathering, LoopGainsAreRequiredKeys) {
   const std::string file = std::string(SHOAL_SOURCE_DIR) + "/models/gains/hand_tuned.yaml";
   for (const std::string key : {"speed_feedback", "course_feedback", "rate_feedback", "keep_clear"}) {
-    std::string text = control::read_text_file(file, "gains");
+    std::string text = read_text_file(file, "gains");
     const auto at = text.find("\n  " + key + ":");
     ASSERT_NE(at, std::string::npos) << key;
     text.erase(at, text.find('\n', at + 1) - at);

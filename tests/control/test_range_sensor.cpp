@@ -14,7 +14,7 @@ TEST(RangeSensor, SeesTheNearestObstacleAheadWithinRangeAndFieldOfView) {
                                                   guidance::ConvexPolygon{{{-30, -5}, {-20, -5}, {-20, 5}, {-30, 5}}}};
   RangeSensorParams p;
   p.range_noise = 0;
-  control::BoundedNoise noise(1);
+  BoundedNoise noise(1);
   vehicle::State x;  // at the origin, heading east
   // The first circle is 35 m dead ahead; the second's nearest point is at
   // bearing atan2(30, 20) = 56 deg (inside the 60 deg half field of view) and
@@ -42,7 +42,7 @@ TEST(RangeSensor, RangeErrorIsBoundedAndSeeded) {
   const std::vector<guidance::Obstacle> obstacles{guidance::Circle{guidance::Vec2(30, 0), 5}};
   RangeSensorParams p;
   p.range_noise = 0.5;
-  control::BoundedNoise a(7), b(7);
+  BoundedNoise a(7), b(7);
   vehicle::State x;
   double lo = 1e9, hi = -1e9;
   for (int i = 0; i < 5000; ++i) {

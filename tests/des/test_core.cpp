@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "des/builder.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "des/language.h"
 #include "des/minimize.h"
 #include "des/operations.h"

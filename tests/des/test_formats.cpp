@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "des/formats.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "des/model_io.h"
 
 namespace shoal::des {

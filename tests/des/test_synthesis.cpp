@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "des/checks.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "des/language.h"
 #include "des/operations.h"
 #include "des/synthesis.h"

@@ -10,10 +10,10 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "design/comparison.h"
-#include "control/key_reader.h"
+#include "common/key_reader.h"
 #include "design/certificate_io.h"
 #include "design/laws.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "vehicle/params_io.h"
 
 namespace shoal::design {
@@ -297,7 +297,7 @@ TEST(Design, StoredBasisOfTheWrongSizeIsRefused) {
 
 TEST(Design, UncertaintyFileErrorsNameTheKey) {
   const vehicle::Params p = paper_auv();
-  const std::string good = control::read_text_file(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv.yaml", "x");
+  const std::string good = read_text_file(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv.yaml", "x");
   EXPECT_NO_THROW(parse_uncertainty(good, "u.yaml", p));
   auto message = [&](std::string text) {
     try {
@@ -342,7 +342,7 @@ namespace {
 TEST(Design, ReducedBoxCertificateBoundsShrinkWithTheBox) {
   const std::string file = SHOAL_SOURCE_DIR "/models/gains/reduced_box.yaml";
   const control::Gains g = control::load_gains(file);
-  const auto cert = parse_certificate(control::read_text_file(file, "gains"), file);
+  const auto cert = parse_certificate(read_text_file(file, "gains"), file);
   ASSERT_TRUE(cert.has_value());
   const LawCertificate& stored = cert->laws.front();
   ASSERT_EQ(stored.law, Law::path_following);
@@ -377,7 +377,7 @@ TEST(Design, ReducedBoxCertificateBoundsShrinkWithTheBox) {
 TEST(Design, MissionCertificatesShrinkWithTheBox) {
   const std::string file = SHOAL_SOURCE_DIR "/models/gains/mission.yaml";
   const control::Gains g = control::load_gains(file);
-  const auto cert = parse_certificate(control::read_text_file(file, "gains"), file);
+  const auto cert = parse_certificate(read_text_file(file, "gains"), file);
   ASSERT_TRUE(cert.has_value());
   ASSERT_EQ(cert->laws.size(), 4u);
   const UncertaintyBox box = load_uncertainty(SHOAL_SOURCE_DIR "/models/uncertainty/paper_auv_small.yaml", paper_auv());

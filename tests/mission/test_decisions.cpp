@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "des/formats.h"
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "mission/reliable.h"
 #include "scenario/scenario_io.h"
 #include "sim/mission_output.h"

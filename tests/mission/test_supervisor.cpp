@@ -8,7 +8,7 @@
 #include "des/synthesis.h"
 #include "mission/message_shadow.h"
 #include "mission/supervisor.h"
-#include "control/noise.h"
+#include "common/random.h"
 
 namespace shoal::mission {
 namespace {
@@ -75,7 +75,9 @@ TEST(Supervisor, ThePapersLeaderScenarioRunsAndForbiddenEventsAreRefused) {
   ASSERT_EQ(s.fire("MFL"), FireResult::Fired);
   // Uncontrollable events the plant can do are never disabled.
   for (des::EventId e = 0; e < s.events().size(); ++e) {
-    if (!s.events().controllable(e) && s.possible_in_plant(e)) EXPECT_TRUE(s.enabled(e)) << s.events().name(e);
+    if (!s.events().controllable(e) && s.possible_in_plant(e)) {
+      EXPECT_TRUE(s.enabled(e)) << s.events().name(e);
+    }
   }
   const auto en = s.enabled_controllable();
   EXPECT_TRUE(en.empty());  // in PFL the leader has no controllable move (Table I row 2)
@@ -121,7 +123,7 @@ TEST(MessageShadow, EveryPlannedMessageIsAcceptedByTheFollowersSupervisor) {
   Follower f;
   Supervisor sup(f.synthesis, "AUV2");
   MessageShadow m(f.spec);
-  control::BoundedNoise rng(7);
+  BoundedNoise rng(7);
   const char* own[] = {"OD", "FSD", "BR", "LL", "LF", "timeout"};
   int sent = 0;
   for (int step = 0; step < 5000; ++step) {

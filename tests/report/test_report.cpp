@@ -13,7 +13,7 @@
 #include <random>
 #include <sstream>
 
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "report/coverage.h"
 #include "report/figure.h"
 #include "support/sampled_coverage.h"

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "report/result_folder.h"
 
 namespace {

@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "guidance/detour.h"
 #include "guidance/lawnmower.h"
 #include "scenario/scenario_io.h"

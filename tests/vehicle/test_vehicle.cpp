@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "des/input_error.h"
+#include "common/input_error.h"
 #include "vehicle/current.h"
 #include "vehicle/integrator.h"
 #include "vehicle/params_io.h"

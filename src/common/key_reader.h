@@ -10,9 +10,9 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include "des/input_error.h"
+#include "common/input_error.h"
 
-namespace shoal::control {
+namespace shoal {
 
 // Walks a YAML mapping, refusing unknown keys and naming key paths in errors.
 class KeyReader {
@@ -111,4 +111,4 @@ inline YAML::Node load_yaml_text(const std::string& text, const std::string& fil
 // The whole file as text; a file that cannot be opened is an InputError.
 std::string read_text_file(const std::string& path, const std::string& what);
 
-}  // namespace shoal::control
+}  // namespace shoal

@@ -1,12 +1,13 @@
 #pragma once
-// Bounded additive measurement errors, uniform in [-bound, bound], from a
+// The project's seeded random generator (every draw of a run comes from a
+// recorded seed). Bounded additive measurement errors, uniform in [-bound, bound], from a
 // seeded 64-bit generator. The mapping from raw bits to doubles is written out
 // (not std::uniform_real_distribution, whose algorithm is implementation
 // defined), so a seed replays the same run on every platform.
 #include <cstdint>
 #include <random>
 
-namespace shoal::control {
+namespace shoal {
 
 class BoundedNoise {
  public:
@@ -18,4 +19,4 @@ class BoundedNoise {
   std::mt19937_64 rng_;
 };
 
-}  // namespace shoal::control
+}  // namespace shoal

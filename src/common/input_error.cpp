@@ -1,4 +1,4 @@
-#include "des/input_error.h"
+#include "common/input_error.h"
 
 #include <fmt/format.h>
 
