@@ -45,17 +45,25 @@ std::string Range::text() const {
                      hi_open || std::isinf(hi) ? ')' : ']');
 }
 
+std::string admissible(const Range& range, std::string_view unit) {
+  return fmt::format("{}{}{}", range.text(), unit.empty() ? "" : " ", unit);
+}
+
 double parse_number(std::string_view option, std::string_view text, const Range& range, std::string_view unit) {
   std::string_view s = text;
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  // One optional sign: "+5" is 5, "+-5" and "++5" are not numbers.
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && (s.front() == '+' || s.front() == '-')) s = {};
+  }
   double v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  const std::string admissible = fmt::format("{}{}{}", range.text(), unit.empty() ? "" : " ", unit);
+  const std::string where = admissible(range, unit);
   if (s.empty() || end != s.data() + s.size() || (ec != std::errc() && ec != std::errc::result_out_of_range)) {
-    fail(option, fmt::format("expected a number in {}, got '{}'", admissible, shown(text)));
+    fail(option, fmt::format("expected a number in {}, got '{}'", where, shown(text)));
   }
   if (ec == std::errc::result_out_of_range || !std::isfinite(v) || !range.contains(v)) {
-    fail(option, fmt::format("must be in {}, got {}", admissible, shown(text)));
+    fail(option, fmt::format("must be in {}, got {}", where, shown(text)));
   }
   return v;
 }
@@ -100,11 +108,24 @@ std::vector<double> parse_list(std::string_view option, std::string_view text, c
   return out;
 }
 
+namespace {
+
+// The working folder, for messages: where a relative path was looked for first.
+std::filesystem::path working_folder() {
+  std::error_code ec;
+  std::filesystem::path here = std::filesystem::current_path(ec);
+  return ec ? std::filesystem::path(".") : here;
+}
+
+}  // namespace
+
 scenario::Resolved resolve_input(std::string_view option, const std::string& path) {
   if (path.empty()) fail(option, "empty path");
   const scenario::ResourceResolver resolver = scenario::ResourceResolver::standard();
   if (auto r = resolver.resolve(path, std::filesystem::path())) return *r;
-  fail(option, fmt::format("cannot find '{}' (looked in: {})", path, resolver.search_list(path, std::filesystem::path())));
+  // The search list with the working folder spelled out, so that the message
+  // says where "models/x.yaml" was looked for.
+  fail(option, fmt::format("cannot find '{}' (looked in: {})", path, resolver.search_list(path, working_folder())));
 }
 
 std::string resolve_input_path(std::string_view option, const std::string& path) {
@@ -118,8 +139,23 @@ std::string resolve_input_path(std::string_view option, const std::string& path)
     if (fs::is_regular_file(w, ec)) return w.string();
   }
   std::string list;
-  for (const auto& w : where) list += (list.empty() ? "" : ", ") + w.string();
+  for (const auto& w : where) list += (list.empty() ? "" : ", ") + (w.is_relative() ? working_folder() / w : w).string();
   fail(option, fmt::format("cannot find the file '{}' (looked in: {})", path, list));
+}
+
+void check_output_path(std::string_view option, const std::string& path) {
+  namespace fs = std::filesystem;
+  if (path.empty()) fail(option, "empty path: name the file to write");
+  std::error_code ec;
+  const fs::path p(path);
+  if (fs::is_directory(p, ec)) fail(option, fmt::format("'{}' is a folder; name the file to write", shown(path)));
+  if (p.filename().empty() || p.filename() == "." || p.filename() == "..") {
+    fail(option, fmt::format("'{}' names no file", shown(path)));
+  }
+  const fs::path folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  if (!fs::is_directory(folder, ec)) {
+    fail(option, fmt::format("the folder '{}' does not exist (nothing written)", folder.string()));
+  }
 }
 
 }  // namespace shoal::cli

@@ -24,8 +24,16 @@ struct Range {
   static Range positive_up_to(double hi) { return {0, hi, true, false}; }      // (0, hi]
   static Range non_negative_up_to(double hi) { return {0, hi, false, false}; }  // [0, hi]
   bool contains(double v) const;
-  std::string text() const;  // "(0, 1e+05]"
+  std::string text() const;  // "(0, 100000]"
 };
+
+// The limits shared by the commands (README, "Vehicles, paths and controllers"):
+inline constexpr double kMaxDuration = 86400;    // s: one day of simulated time
+inline constexpr double kMaxCoordinate = 1e7;    // m: |x|, |y| of a point or a start state
+inline constexpr double kMaxPathLength = 100e3;  // m: a lane, a spline or a planned lawn-mower path
+
+// "[0, 86400] s": the range and its unit, as messages and help lines print it.
+std::string admissible(const Range& range, std::string_view unit);
 
 // One decimal number (no hex, no inf/nan, no trailing characters) in `range`.
 // `option` names it in the message ("--line"), `unit` follows the range ("m").
@@ -53,5 +61,10 @@ scenario::Resolved resolve_input(std::string_view option, const std::string& pat
 // The same, for commands that need a path on disk (they read it themselves):
 // the working folder, then the project's source folder.
 std::string resolve_input_path(std::string_view option, const std::string& path);
+
+// A file the command will write (--csv, --out): refused before anything runs
+// when it is empty, names a folder, or lies in a folder that does not exist.
+// The file itself is written later, atomically (des::write_file_atomically).
+void check_output_path(std::string_view option, const std::string& path);
 
 }  // namespace shoal::cli
