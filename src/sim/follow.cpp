@@ -34,6 +34,7 @@ FollowResult run_follow(const vehicle::Integrator& integrator, const control::Ga
       r.reached_end = true;
     } else if (t >= o.transient) {
       r.s1.add(e.s1);
+      if (r.y1.n == 0 || std::abs(e.y1) > r.y1.max_abs) r.y1_max_time = t;
       r.y1.add(e.y1);
       r.psi.add(e.psi);
       r.du.add(e.du);
@@ -45,6 +46,7 @@ FollowResult run_follow(const vehicle::Integrator& integrator, const control::Ga
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.simulated_seconds = double(periods) * h;
   r.final_state = x;
+  r.final_target_s = law.target_s();
   return r;
 }
 

@@ -56,6 +56,8 @@ struct FollowResult {
   std::uint64_t periods = 0, saturated_periods = 0;
   double simulated_seconds = 0, wall_seconds = 0;
   bool reached_end = false;       // the target ran out of path before the end
+  double final_target_s = 0;      // m: the target's arc length when the run stopped
+  double y1_max_time = -1;        // s: when the largest |y1| after the transient was seen; -1 no sample
   vehicle::State final_state;
   std::vector<Sample> samples;    // with record
   double saturation_share() const { return periods ? double(saturated_periods) / double(periods) : 0.0; }

@@ -127,7 +127,13 @@ FormationResult run_formation(const vehicle::Integrator& integrator, const contr
       }
       for (int i = 0; i < n; ++i) {
         for (int j = i + 1; j < n; ++j) {
-          r.min_separation = std::min(r.min_separation, std::hypot(x[i].x - x[j].x, x[i].y - x[j].y));
+          const double d = std::hypot(x[i].x - x[j].x, x[i].y - x[j].y);
+          if (r.min_separation_time < 0 || d < r.min_separation) {
+            r.min_separation = d;
+            r.min_separation_time = t + (nu + 1) * dt;
+            r.min_separation_a = i;
+            r.min_separation_b = j;
+          }
         }
       }
     }
@@ -135,6 +141,8 @@ FormationResult run_formation(const vehicle::Integrator& integrator, const contr
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.simulated_seconds = double(periods) * h;
   r.leader.final_state = x[0];
+  r.leader.final_target_s = leader.target_s();
+  r.leader.reached_end = leader.target_at_end();
   return r;
 }
 

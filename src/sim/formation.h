@@ -43,6 +43,10 @@ struct FormationResult {
   std::uint64_t periods = 0, saturated_periods = 0;  // all vehicles, all periods
   double simulated_seconds = 0, wall_seconds = 0;
   double min_separation = 1e300;  // between any two vehicles
+  // When and between which vehicles (0 the leader) min_separation was seen;
+  // -1: never measured (no period run), and min_separation means nothing.
+  double min_separation_time = -1;
+  int min_separation_a = -1, min_separation_b = -1;
   std::vector<std::vector<vehicle::State>> tracks;  // with record: per vehicle, one per period
   double saturation_share() const { return periods ? double(saturated_periods) / double(periods) : 0.0; }
 };
