@@ -24,8 +24,9 @@ add_executable(shoal_cli_tests cli/test_cli.cpp cli/test_vehicle_cli.cpp cli/tes
 target_link_libraries(shoal_cli_tests PRIVATE shoal_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(shoal_cli_tests PRIVATE SHOAL_EXE="$<TARGET_FILE:shoal>")
 add_dependencies(shoal_cli_tests shoal)
-# The command-line value parsers (cli/arguments.h) as functions.
-target_sources(shoal_cli_tests PRIVATE cli/test_arguments.cpp)
+# Issue 13's command-line checks (every command but `shoal run`), and the
+# value parsers themselves.
+target_sources(shoal_cli_tests PRIVATE cli/test_cli_input.cpp cli/test_arguments.cpp)
 target_link_libraries(shoal_cli_tests PRIVATE shoal_cli_args)
 gtest_discover_tests(shoal_cli_tests DISCOVERY_TIMEOUT 60)
 

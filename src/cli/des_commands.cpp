@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/arguments.h"
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "des/checks.h"
@@ -56,27 +57,46 @@ struct Models {
   }
 };
 
+// Model files are found in the working folder, then the project's data.
+constexpr const char* kFound = ", found in the working folder, then the project's data";
+constexpr long long kMaxStatesLimit = UINT32_MAX - 1;
+
+std::string model_file(std::string_view option, const std::string& path) { return resolve_input_path(option, path); }
+
 struct SystemOptions {
   std::vector<std::string> plant_files, spec_files, system_files;
-  std::uint64_t max_states = UINT32_MAX - 1;
+  std::string max_states = std::to_string(kMaxStatesLimit);
 };
 
-void add_system_options(CLI::App* cmd, SystemOptions& o, bool spec_required) {
-  cmd->add_option("--plant,-p", o.plant_files, "plant component (repeat to compose several)")->check(CLI::ExistingFile);
-  auto* s = cmd->add_option("--spec,-s", o.spec_files, "specification component (repeat to compose several)")
-                ->check(CLI::ExistingFile);
-  cmd->add_option("--system", o.system_files, "Supremica XML file: its Plant and Specification automata")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--max-states", o.max_states, "stop with an error if the product grows past this many states");
-  (void)s;
-  (void)spec_required;
+void add_system_options(CLI::App* cmd, SystemOptions& o) {
+  cmd->add_option("--plant,-p", o.plant_files, std::string("plant component (repeat to compose several)") + kFound)
+      ->type_name("FILE");
+  cmd->add_option("--spec,-s", o.spec_files, std::string("specification component (repeat to compose several)") + kFound)
+      ->type_name("FILE");
+  cmd->add_option("--system", o.system_files,
+                  std::string("Supremica XML file: its Plant and Specification automata") + kFound)
+      ->type_name("FILE");
+  cmd->add_option("--max-states", o.max_states,
+                  fmt::format("stop with an error if the product grows past this many states, in [1, {}]", kMaxStatesLimit))
+      ->type_name("N")
+      ->capture_default_str();
+}
+
+// -o "" is refused (the folder and the file are checked when the command runs).
+CLI::Validator output_file() {
+  return CLI::Validator([](std::string& s) { return s.empty() ? std::string("empty path: name the file to write") : std::string(); },
+                        "");
+}
+
+std::uint64_t max_states(const SystemOptions& o) {
+  return static_cast<std::uint64_t>(parse_integer("--max-states", o.max_states, 1, kMaxStatesLimit));
 }
 
 Models load_system(const SystemOptions& o, bool need_spec) {
   Models m;
-  for (const auto& f : o.plant_files) m.load(f, true, false);
-  for (const auto& f : o.spec_files) m.load(f, false, true);
-  for (const auto& f : o.system_files) m.load(f, true, true);
+  for (const auto& f : o.plant_files) m.load(model_file("--plant", f), true, false);
+  for (const auto& f : o.spec_files) m.load(model_file("--spec", f), false, true);
+  for (const auto& f : o.system_files) m.load(model_file("--system", f), true, true);
   if (m.plants.empty()) throw InputError("", 0, "no plant: give --plant FILE (or --system FILE.xml)");
   if (need_spec && m.specs.empty()) throw InputError("", 0, "no specification: give --spec FILE (or --system FILE.xml)");
   return m;
@@ -168,7 +188,8 @@ std::vector<std::string> split_commas(const std::string& s) {
 
 // ---- des info ---------------------------------------------------------------
 
-void info_command(const std::string& file, bool json) {
+void info_command(const std::string& given, bool json) {
+  const std::string file = model_file("file", given);
   Report rep(json);
   auto all = des::read_models(file);
   ordered_json list = ordered_json::array();
@@ -228,9 +249,9 @@ ordered_json witness_json(const std::optional<des::Witness>& w) {
 }
 
 void check_command(const SystemOptions& o, bool json) {
-  Models m = load_system(o, true);
   des::ExploreOptions eo;
-  eo.max_states = o.max_states;
+  eo.max_states = max_states(o);
+  Models m = load_system(o, true);
   const des::CheckReport r = des::check_specification({m.plants, m.specs}, eo);
   Report rep(json);
   rep.line(fmt::format("plant: {}", components_line(m.plants)));
@@ -263,9 +284,10 @@ struct SynthOptions {
 };
 
 void synth_command(const SynthOptions& o, bool json) {
-  Models m = load_system(o.system, true);
   des::ExploreOptions eo;
-  eo.max_states = o.system.max_states;
+  eo.max_states = max_states(o.system);
+  if (!o.out.empty()) check_output_path("--out", o.out);
+  Models m = load_system(o.system, true);
   const des::SynthesisResult r = des::synthesize({m.plants, m.specs}, eo);
   const auto& st = r.stats;
   Report rep(json);
@@ -317,10 +339,11 @@ void synth_command(const SynthOptions& o, bool json) {
 
 // ---- des table -------------------------------------------------------------------
 
-void table_command(const std::string& sup_file, const std::vector<std::string>& plant_files,
+void table_command(const std::string& sup_given, const std::vector<std::string>& plant_files,
                    const std::string& events, bool json) {
+  const std::string sup_file = model_file("supervisor", sup_given);
   Models m;
-  for (const auto& f : plant_files) m.load(f, true, false);
+  for (const auto& f : plant_files) m.load(model_file("--plant", f), true, false);
   if (m.plants.empty()) throw InputError("", 0, "no plant: give --plant FILE");
   const des::Automaton sup = des::read_automaton(sup_file);
   Report rep(json);
@@ -334,9 +357,10 @@ void table_command(const std::string& sup_file, const std::vector<std::string>& 
 
 void compose_command(const std::vector<std::string>& files, const std::string& out, const std::string& format,
                      bool strict, bool json) {
+  if (!out.empty()) check_output_path("--out", out);
   Models m;
   for (const auto& f : files) {
-    for (auto& t : des::read_models(f)) m.plants.push_back(m.keep(std::move(t.automaton)));
+    for (auto& t : des::read_models(model_file("files", f))) m.plants.push_back(m.keep(std::move(t.automaton)));
   }
   const des::Composition c = strict ? des::product(m.plants) : des::parallel(m.plants);
   Report rep(json);
@@ -351,8 +375,10 @@ void compose_command(const std::vector<std::string>& files, const std::string& o
   rep.print();
 }
 
-void unary_command(const std::string& op, const std::string& file, const std::string& out,
+void unary_command(const std::string& op, const std::string& given, const std::string& out,
                    const std::string& format, bool json) {
+  if (!out.empty()) check_output_path("--out", out);
+  const std::string file = model_file("file", given);
   const des::Automaton a = des::read_automaton(file);
   des::Automaton r = op == "trim" ? des::trim(a) : op == "minimize" ? des::minimize(a) : des::accessible(a);
   Report rep(json);
@@ -366,7 +392,7 @@ void unary_command(const std::string& op, const std::string& file, const std::st
 }
 
 void compare_command(const std::string& fa, const std::string& fb, bool json) {
-  const des::Automaton a = des::read_automaton(fa), b = des::read_automaton(fb);
+  const des::Automaton a = des::read_automaton(model_file("a", fa)), b = des::read_automaton(model_file("b", fb));
   Report rep(json);
   auto show = [&](const char* what, const des::InclusionResult& r) {
     rep.line(fmt::format("{}: {}{}", what, r.included ? "yes" : "no",
@@ -397,24 +423,24 @@ void add_des_commands(CLI::App& app) {
   {
     static std::string file;
     auto* c = des_cmd->add_subcommand("info", "states, events, transitions and trimness of a model file");
-    c->add_option("file", file, "model file (.yaml, .gen, .fsm, .xml)")->required()->check(CLI::ExistingFile);
+    c->add_option("file", file, std::string("model file (.yaml, .gen, .fsm, .xml)") + kFound)->required();
     json_flag(c);
     c->callback([] { info_command(file, json); });
   }
   {
     static SystemOptions o;
     auto* c = des_cmd->add_subcommand("check", "controllability, Lm(G)-closure and nonblocking of a specification");
-    add_system_options(c, o, true);
+    add_system_options(c, o);
     json_flag(c);
     c->callback([] { check_command(o, json); });
   }
   {
     static SynthOptions o;
     auto* c = des_cmd->add_subcommand("synth", "supremal controllable nonblocking supervisor");
-    add_system_options(c, o.system, true);
-    c->add_option("-o,--out", o.out, "write the supervisor to this file");
+    add_system_options(c, o.system);
+    c->add_option("-o,--out", o.out, "write the supervisor to this file")->type_name("FILE")->check(output_file());
     c->add_option("--format", o.format, "output format: yaml, gen, fsm, dot (default: from the extension)");
-    c->add_option("--name", o.name, "name of the supervisor automaton");
+    c->add_option("--name", o.name, "name of the supervisor automaton")->capture_default_str();
     c->add_flag("--table", o.table, "print the control map phi");
     c->add_option("--events", o.events, "phi columns, comma separated (default: controllable plant events)");
     json_flag(c);
@@ -424,8 +450,8 @@ void add_des_commands(CLI::App& app) {
     static std::string sup, events;
     static std::vector<std::string> plants;
     auto* c = des_cmd->add_subcommand("table", "the control map phi of a supervisor over a plant (Table I layout)");
-    c->add_option("supervisor", sup, "supervisor model file")->required()->check(CLI::ExistingFile);
-    c->add_option("--plant,-p", plants, "plant component (repeat to compose several)")->required()->check(CLI::ExistingFile);
+    c->add_option("supervisor", sup, std::string("supervisor model file") + kFound)->required();
+    c->add_option("--plant,-p", plants, std::string("plant component (repeat to compose several)") + kFound)->required();
     c->add_option("--events", events, "columns, comma separated (default: controllable plant events)");
     json_flag(c);
     c->callback([] { table_command(sup, plants, events, json); });
@@ -435,8 +461,8 @@ void add_des_commands(CLI::App& app) {
     static std::string out, format;
     static bool strict = false;
     auto* c = des_cmd->add_subcommand("compose", "parallel composition of two or more models");
-    c->add_option("files", files, "model files")->required()->expected(2, -1)->check(CLI::ExistingFile);
-    c->add_option("-o,--out", out, "write the result to this file");
+    c->add_option("files", files, std::string("model files") + kFound)->required()->expected(2, -1);
+    c->add_option("-o,--out", out, "write the result to this file")->type_name("FILE")->check(output_file());
     c->add_option("--format", format, "output format: yaml, gen, fsm, dot (default: from the extension)");
     c->add_flag("--product", strict, "strict synchronous product (only events common to all occur)");
     json_flag(c);
@@ -452,8 +478,8 @@ void add_des_commands(CLI::App& app) {
     auto* c = des_cmd->add_subcommand(op, op == std::string("minimize") ? "state minimization (L and Lm kept)"
                                           : op == std::string("trim")   ? "accessible and coaccessible part"
                                                                         : "accessible part");
-    c->add_option("file", a->file, "model file")->required()->check(CLI::ExistingFile);
-    c->add_option("-o,--out", a->out, "write the result to this file");
+    c->add_option("file", a->file, std::string("model file") + kFound)->required();
+    c->add_option("-o,--out", a->out, "write the result to this file")->type_name("FILE")->check(output_file());
     c->add_option("--format", a->format, "output format: yaml, gen, fsm, dot (default: from the extension)");
     json_flag(c);
     std::string name = op;
@@ -462,20 +488,21 @@ void add_des_commands(CLI::App& app) {
   {
     static std::string a, b;
     auto* c = des_cmd->add_subcommand("compare", "language inclusion and equivalence of two models");
-    c->add_option("a", a, "model A")->required()->check(CLI::ExistingFile);
-    c->add_option("b", b, "model B")->required()->check(CLI::ExistingFile);
+    c->add_option("a", a, std::string("model A") + kFound)->required();
+    c->add_option("b", b, std::string("model B") + kFound)->required();
     json_flag(c);
     c->callback([] { compare_command(a, b, json); });
   }
   {
     static std::string in, out, format;
     auto* c = des_cmd->add_subcommand("convert", "convert a model between yaml, gen, fsm (and export dot)");
-    c->add_option("input", in, "model file")->required()->check(CLI::ExistingFile);
-    c->add_option("-o,--out", out, "output file")->required();
+    c->add_option("input", in, std::string("model file") + kFound)->required();
+    c->add_option("-o,--out", out, "output file")->required()->type_name("FILE")->check(output_file());
     c->add_option("--format", format, "output format (default: from the extension)");
     json_flag(c);
     c->callback([] {
-      const des::Automaton a = des::read_automaton(in);
+      check_output_path("--out", out);
+      const des::Automaton a = des::read_automaton(model_file("input", in));
       Report rep(json);
       write_output(a, out, format, rep);
       rep.print();

@@ -1,16 +1,22 @@
 // `shoal design ...`: certified gains (docs/design.md). synth searches gains
 // and writes them with their certificate; check recomputes a certificate
 // independently of the search; verify runs seeded nonlinear simulations and
-// prints the largest observed errors next to the certified bounds. check and
-// verify exit with 1 when a certificate does not hold.
+// prints the largest observed errors next to the certified bounds.
+//
+// Exit 3 (cli/exit_codes.h), the report printed first and a one-line reason on
+// stderr: synth when the gains it wrote are not certified for every law (the
+// file is still written), check when a certificate does not hold or a law is
+// not certified, verify when a run exceeds a certified bound, diverges, or a
+// law has no certificate to verify.
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <fmt/format.h>
 
+#include "cli/arguments.h"
 #include "cli/commands.h"
+#include "cli/exit_codes.h"
 #include "cli/output.h"
 #include "control/key_reader.h"
 #include "des/input_error.h"
@@ -18,6 +24,7 @@
 #include "design/laws.h"
 #include "design/synthesis.h"
 #include "design/verify.h"
+#include "des/model_io.h"
 #include "vehicle/params_io.h"
 
 namespace shoal::cli {
@@ -27,18 +34,30 @@ namespace {
 namespace ds = shoal::design;
 using nlohmann::ordered_json;
 
+// The admissible ranges (README, "Certified gains").
+constexpr long long kMinEvaluations = 10, kMaxEvaluations = 100000;
+constexpr long long kMaxRuns = 1000000;
+const Range kDurationRange = Range::closed(1, kMaxDuration);   // s per run
+const Range kSettleRange = Range::closed(0, kMaxDuration);     // s, and below --duration
+
+// Files are found in the working folder, then the project's data; the
+// defaults are the project's.
 struct DesignOptions {
-  std::string vehicle = std::string(SHOAL_SOURCE_DIR) + "/models/vehicles/paper_auv.yaml";
-  std::string uncertainty = std::string(SHOAL_SOURCE_DIR) + "/models/uncertainty/paper_auv.yaml";
-  std::string start = std::string(SHOAL_SOURCE_DIR) + "/models/gains/hand_tuned.yaml";
+  std::string vehicle = "models/vehicles/paper_auv.yaml";
+  std::string uncertainty = "models/uncertainty/paper_auv.yaml";
+  std::string start = "models/gains/hand_tuned.yaml";
   std::string gains, out, law = "all", search = "all";
   std::vector<std::string> overrides;  // synth: values of the start file replaced
-  int evaluations = 400, runs = 200;
-  std::uint64_t seed = 1;
-  double duration = 300, settle = 150;
+  std::string evaluations = "400", runs = "200", seed = "1", duration = "300", settle = "150";
   bool json = false;
   bool vehicle_given = false, uncertainty_given = false;
 };
+
+// The report is printed; a negative result then exits 3 with a one-line reason.
+[[noreturn]] void failed(const std::string& reason) {
+  fmt::print(stderr, "shoal: {}\n", reason);
+  throw CLI::RuntimeError(kExitFailed);
+}
 
 ordered_json law_json(const ds::LawCertificate& c) {
   ordered_json j;
@@ -99,19 +118,25 @@ std::string law_line(const ds::LawCertificate& c) {
 }
 
 void synth_command(const DesignOptions& o) {
-  const vehicle::Params params = vehicle::load_params(o.vehicle);
-  const ds::UncertaintyBox box = ds::load_uncertainty(o.uncertainty, params);
-  const control::Gains start = control::load_gains_with(o.start, o.overrides);
+  check_output_path("--out", o.out);
+  const int evaluations =
+      static_cast<int>(parse_integer("--evaluations", o.evaluations, kMinEvaluations, kMaxEvaluations));
+  const std::string vehicle_file = resolve_input_path("--vehicle", o.vehicle);
+  const std::string box_file = resolve_input_path("--uncertainty", o.uncertainty);
+  const std::string start_file = resolve_input_path("--start", o.start);
+  const vehicle::Params params = vehicle::load_params(vehicle_file);
+  const ds::UncertaintyBox box = ds::load_uncertainty(box_file, params);
+  const control::Gains start = control::load_gains_with(start_file, o.overrides);
   ds::SynthesisOptions so;
-  so.evaluations = o.evaluations;
+  so.evaluations = evaluations;
   so.path_following_only = o.search == "path_following";
   ds::SynthesisResult r = ds::synthesize(start, box, so);
   // The certificate names its vehicle and box relative to the gains file, so
   // the three move together (the shipped ones live under models/).
   namespace fs = std::filesystem;
   const fs::path base = fs::absolute(fs::path(o.out)).parent_path();
-  const std::string vehicle_ref = fs::relative(fs::absolute(o.vehicle), base).generic_string();
-  const std::string box_ref = fs::relative(fs::absolute(o.uncertainty), base).generic_string();
+  const std::string vehicle_ref = fs::relative(fs::absolute(vehicle_file), base).generic_string();
+  const std::string box_ref = fs::relative(fs::absolute(box_file), base).generic_string();
   // The file holds the gains to 12 digits: certify what it holds, so that
   // `shoal design check` recomputes exactly this certificate.
   r.gains = control::parse_gains(ds::write_gains_file(r.gains, {vehicle_ref, box_ref, r.certificates, {}}, box), o.out);
@@ -122,14 +147,7 @@ void synth_command(const DesignOptions& o) {
   ds::CertificateFile file{vehicle_ref, box_ref, r.certificates, {}};
   const std::string text = ds::write_gains_file(r.gains, file, box);
   // Written whole to a temporary, then moved: no partial gains file.
-  const std::string tmp = o.out + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f || !(f << text) || !f.flush()) throw InputError(o.out, 0, "cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, o.out, ec);
-  if (ec) throw InputError(o.out, 0, "cannot write: " + ec.message());
+  des::write_file_atomically(o.out, text);
   Report rep(o.json);
   rep.line(fmt::format("gains written to {} ({})", o.out, r.valid ? "certified" : "NOT certified"));
   rep.line(fmt::format("path-following poles (1/s): surge {:.3f} {:.3f}, yaw {:.3f} {:.3f} {:.3f}", r.path_poles[0],
@@ -143,7 +161,13 @@ void synth_command(const DesignOptions& o) {
   rep.data()["certified"] = r.valid;
   rep.data()["laws"] = laws;
   rep.print();
-  if (!r.valid) throw CLI::RuntimeError(1);
+  if (!r.valid) {
+    std::string which;
+    for (const auto& c : r.certificates) {
+      if (!c.valid) which += (which.empty() ? "" : ", ") + std::string(ds::law_name(c.law));
+    }
+    failed(fmt::format("design synth: the gains written to {} are NOT certified ({}: see the report)", o.out, which));
+  }
 }
 
 // The stored certificate, and the vehicle and box it names (or the ones given).
@@ -154,30 +178,35 @@ struct Loaded {
   ds::UncertaintyBox box;
 };
 
-Loaded load(const DesignOptions& o) {
+Loaded load(const DesignOptions& o, const std::string& gains_file) {
   Loaded l;
-  l.gains = control::load_gains(o.gains);
-  l.cert = ds::parse_certificate(control::read_text_file(o.gains, "gains file"), o.gains);
+  l.gains = control::load_gains(gains_file);
+  l.cert = ds::parse_certificate(control::read_text_file(gains_file, "gains file"), gains_file);
   // A certificate's files are relative to the gains file.
-  const std::filesystem::path base = std::filesystem::path(o.gains).parent_path();
-  const std::string v = o.vehicle_given || !l.cert ? o.vehicle : (base / l.cert->vehicle).string();
-  const std::string u = o.uncertainty_given || !l.cert ? o.uncertainty : (base / l.cert->uncertainty).string();
+  const std::filesystem::path base = std::filesystem::path(gains_file).parent_path();
+  const std::string v = o.vehicle_given || !l.cert ? resolve_input_path("--vehicle", o.vehicle)
+                                                   : (base / l.cert->vehicle).string();
+  const std::string u = o.uncertainty_given || !l.cert ? resolve_input_path("--uncertainty", o.uncertainty)
+                                                       : (base / l.cert->uncertainty).string();
   l.params = vehicle::load_params(v);
   l.box = ds::load_uncertainty(u, l.params);
   return l;
 }
 
 void check_command(const DesignOptions& o) {
-  const Loaded l = load(o);
+  const std::string gains_file = resolve_input_path("gains", o.gains);
+  const Loaded l = load(o, gains_file);
   const auto results = ds::check_certificates(l.gains, l.box, l.cert ? &*l.cert : nullptr);
   Report rep(o.json);
-  rep.line(fmt::format("{}: {}", o.gains,
+  rep.line(fmt::format("{}: {}", gains_file,
                        l.cert ? "stored certificate recomputed from the gains, the vehicle and the box"
                               : "no stored certificate: certified from scratch"));
   bool all = true;
+  std::string failing;
   ordered_json laws = ordered_json::array();
   for (const auto& r : results) {
     all = all && r.ok;
+    if (!r.ok) failing += (failing.empty() ? "" : ", ") + std::string(ds::law_name(r.recomputed.law));
     // Why it fails, when that is not already the recomputed certificate's own reason
     // (a box that is not the certificate's, a bound above the stored one).
     const bool own_reason = !r.recomputed.valid && r.why == r.recomputed.reason;
@@ -188,26 +217,30 @@ void check_command(const DesignOptions& o) {
     if (!r.ok) j["why"] = r.why;
     laws.push_back(j);
   }
-  rep.data()["gains"] = o.gains;
+  rep.data()["gains"] = gains_file;
   rep.data()["ok"] = all;
   rep.data()["laws"] = laws;
   rep.print();
-  if (!all) throw CLI::RuntimeError(1);
+  if (!all) failed(fmt::format("design check: {}: not certified: {} (see the report)", gains_file, failing));
 }
 
 void verify_command(const DesignOptions& o) {
-  const Loaded l = load(o);
-  if (!l.cert) throw InputError(o.gains, 0, "has no certificate to verify (write one with `shoal design synth`)");
   ds::VerifyOptions vo;
-  vo.runs = o.runs;
-  vo.seed = o.seed;
-  vo.duration = o.duration;
-  vo.settle = o.settle;
-  if (!(o.settle < o.duration)) throw InputError("", 0, "--settle must be less than --duration");
+  vo.runs = static_cast<int>(parse_integer("--runs", o.runs, 1, kMaxRuns));
+  vo.seed = parse_seed("--seed", o.seed);
+  vo.duration = parse_number("--duration", o.duration, kDurationRange, "s");
+  vo.settle = parse_number("--settle", o.settle, kSettleRange, "s");
+  if (!(vo.settle < vo.duration)) {
+    throw InputError("", 0, fmt::format("--settle: must be less than --duration ({:g} s), got {:g} s", vo.duration, vo.settle));
+  }
+  const std::string gains_file = resolve_input_path("gains", o.gains);
+  const Loaded l = load(o, gains_file);
+  if (!l.cert) throw InputError(gains_file, 0, "has no certificate to verify (write one with `shoal design synth`)");
   Report rep(o.json);
-  rep.line(fmt::format("{}: {} seeded runs per law (seed {}), {:.0f} s each, steady state after {:.0f} s", o.gains,
-                       o.runs, o.seed, o.duration, o.settle));
+  rep.line(fmt::format("{}: {} seeded runs per law (seed {}), {:.0f} s each, steady state after {:.0f} s", gains_file,
+                       vo.runs, vo.seed, vo.duration, vo.settle));
   bool all = true;
+  std::string failing;
   ordered_json laws = ordered_json::array();
   for (const ds::LawCertificate& c : l.cert->laws) {
     if (o.law != "all" && o.law != ds::law_name(c.law)) continue;
@@ -218,10 +251,15 @@ void verify_command(const DesignOptions& o) {
       j["certified"] = false;
       laws.push_back(j);
       all = false;
+      failing += (failing.empty() ? "" : ", ") + fmt::format("{} (not certified)", ds::law_name(c.law));
       continue;
     }
     const ds::VerifyReport v = ds::verify(c.law, l.gains, l.box, c, vo);
     all = all && v.passed();
+    if (!v.passed()) {
+      failing += (failing.empty() ? "" : ", ") +
+                 fmt::format("{} ({} exceedances, {} diverged runs)", ds::law_name(c.law), v.exceedances, v.diverged);
+    }
     rep.line(fmt::format("{}: {} ({} exceedances, {} diverged runs, {:.1f} % of periods saturated)",
                          ds::law_name(c.law), v.passed() ? "no bound exceeded" : "FAILED", v.exceedances, v.diverged,
                          100 * v.saturated_share));
@@ -243,11 +281,11 @@ void verify_command(const DesignOptions& o) {
     j["variables"] = vars;
     laws.push_back(j);
   }
-  rep.data()["gains"] = o.gains;
+  rep.data()["gains"] = gains_file;
   rep.data()["passed"] = all;
   rep.data()["laws"] = laws;
   rep.print();
-  if (!all) throw CLI::RuntimeError(1);
+  if (!all) failed(fmt::format("design verify: {}: {} (see the report)", gains_file, failing));
 }
 
 }  // namespace
@@ -256,40 +294,65 @@ void add_design_commands(CLI::App& app) {
   static DesignOptions o;
   CLI::App* d = app.add_subcommand("design", "certified gains: synthesis, certificate check, Monte Carlo verification");
   d->require_subcommand(1);
+  d->footer(kExitCodesHelp);
   auto common = [](CLI::App* c) {
     c->add_option_function<std::string>("--vehicle", [](const std::string& v) { o.vehicle = v, o.vehicle_given = true; },
-                                        "vehicle file (default: the certificate's, else models/vehicles/paper_auv.yaml)")
-        ->check(CLI::ExistingFile);
+                                        "vehicle file, found in the working folder, then the project's data (default: "
+                                        "the certificate's, else models/vehicles/paper_auv.yaml)")
+        ->type_name("FILE");
     c->add_option_function<std::string>(
            "--uncertainty", [](const std::string& v) { o.uncertainty = v, o.uncertainty_given = true; },
-           "uncertainty file (default: the certificate's, else models/uncertainty/paper_auv.yaml)")
-        ->check(CLI::ExistingFile);
+           "uncertainty file, found like --vehicle (default: the certificate's, else models/uncertainty/paper_auv.yaml)")
+        ->type_name("FILE");
     c->add_flag("--json", o.json, "print the result as JSON");
   };
   CLI::App* s = d->add_subcommand("synth", "search gains minimizing the certified bounds; write them with the certificate");
   common(s);
-  s->add_option("--start", o.start, "gains file the search starts from (and takes the fixed parameters of)")
-      ->check(CLI::ExistingFile);
+  s->add_option("--start", o.start,
+                "gains file the search starts from (and takes the fixed parameters of), found like --vehicle")
+      ->type_name("FILE")
+      ->capture_default_str();
   s->add_option("--set", o.overrides,
                 "replace a value of the start file, section.key=value (repeatable; e.g. gathering.keep_clear=8)");
-  s->add_option("--out", o.out, "gains file to write")->required();
-  s->add_option("--evaluations", o.evaluations, "certificate evaluations per law")->check(CLI::Range(10, 100000));
+  s->add_option("--out", o.out, "gains file to write (written whole, then moved into place)")->type_name("FILE")->required();
+  s->add_option("--evaluations", o.evaluations,
+                fmt::format("certificate evaluations per law, in [{}, {}]", kMinEvaluations, kMaxEvaluations))
+      ->type_name("N")
+      ->capture_default_str();
   s->add_option("--search", o.search, "the laws whose gains are searched (the others keep the start file's)")
-      ->check(CLI::IsMember({"all", "path_following"}));
+      ->check(CLI::IsMember({"all", "path_following"}))
+      ->capture_default_str();
+  s->footer("Exit codes: 0 the gains written are certified for every law; 3 they are written but not certified for "
+            "every law (stderr says which); 2 bad input (nothing written); 1 internal error.");
   s->callback([] { synth_command(o); });
   CLI::App* c = d->add_subcommand("check", "recompute a gains file's certificate (or certify it from scratch)");
   common(c);
-  c->add_option("gains", o.gains, "gains file")->required()->check(CLI::ExistingFile);
+  c->add_option("gains", o.gains, "gains file, found in the working folder, then the project's data")
+      ->type_name("FILE")
+      ->required();
+  c->footer("Exit codes: 0 every law certified and its stored certificate recomputed; 3 not certified (a law fails, "
+            "the stored certificate does not hold or is not the box's; the report is printed, stderr says which); 2 bad "
+            "input; 1 internal error.");
   c->callback([] { check_command(o); });
   CLI::App* v = d->add_subcommand("verify", "seeded nonlinear simulations against the certified bounds");
   common(v);
-  v->add_option("gains", o.gains, "gains file with a certificate")->required()->check(CLI::ExistingFile);
-  v->add_option("--runs", o.runs, "runs per law")->check(CLI::Range(1, 1000000));
-  v->add_option("--seed", o.seed, "seed of the draws");
+  v->add_option("gains", o.gains, "gains file with a certificate, found like `design check`'s")
+      ->type_name("FILE")
+      ->required();
+  v->add_option("--runs", o.runs, fmt::format("runs per law, in [1, {}]", kMaxRuns))->type_name("N")->capture_default_str();
+  v->add_option("--seed", o.seed, "seed of the draws, in [0, 18446744073709551615]")->type_name("N")->capture_default_str();
   v->add_option("--law", o.law, "one law, or all")
-      ->check(CLI::IsMember({"all", "path_following", "formation", "avoidance", "gathering"}));
-  v->add_option("--duration", o.duration, "simulated seconds per run")->check(CLI::PositiveNumber);
-  v->add_option("--settle", o.settle, "steady state starts here (s)")->check(CLI::NonNegativeNumber);
+      ->check(CLI::IsMember({"all", "path_following", "formation", "avoidance", "gathering"}))
+      ->capture_default_str();
+  v->add_option("--duration", o.duration, "simulated time per run, in " + admissible(kDurationRange, "s"))
+      ->type_name("S")
+      ->capture_default_str();
+  v->add_option("--settle", o.settle,
+                "steady state starts here, in " + admissible(kSettleRange, "s") + " and below --duration")
+      ->type_name("S")
+      ->capture_default_str();
+  v->footer("Exit codes: 0 no run exceeded a certified bound; 3 a bound was exceeded, a run diverged or a law has no "
+            "certificate (the report is printed, stderr says which); 2 bad input; 1 internal error.");
   v->callback([] { verify_command(o); });
 }
 

@@ -1,13 +1,13 @@
 // `shoal vehicle ...`: the 3-DOF model on the command line, so anyone can
 // check the dynamics by hand (JSON with every number at full precision).
-#include <algorithm>
-#include <charconv>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 
+#include "cli/arguments.h"
 #include "cli/commands.h"
 #include "cli/output.h"
 #include "des/input_error.h"
@@ -21,85 +21,96 @@ using nlohmann::ordered_json;
 
 namespace {
 
+// The admissible ranges (README, "Vehicles, paths and controllers"; docs/vehicle.md).
+const Range kForceRange = Range::closed(-10000, 10000);         // N: 30 times the paper's F_s = 320 N
+const Range kTorqueRange = Range::closed(-10000, 10000);        // N m: 60 times G_s = 160 N m
+const Range kDurationRange = Range::closed(0, kMaxDuration);    // s
+// s: 0.2 s is the control period, over which RK4 is still stable at the top
+// speed (docs/vehicle.md); below 1 ms a day of simulated time would be more
+// than 8.64e7 steps.
+const Range kSubstepRange = Range::closed(0.001, 0.2);
+const Range kCoordinateRange = Range::closed(-kMaxCoordinate, kMaxCoordinate);  // m
+const Range kHeadingRange = Range::closed(-360, 360);           // deg
+const Range kRateRange = Range::closed(-180, 180);              // deg/s
+const Range kCurrentRange = Range::closed(-5, 5);               // m/s per component: the strongest tidal streams
+
 struct StepOptions {
-  std::string vehicle, state, current, current_file;
-  double force = 0, torque = 0, duration = 0;
-  double substep = vh::Integrator::kDefaultMaxSubstep;
+  std::string vehicle, state, current, current_file, force, torque, duration;
+  std::string substep = fmt::format("{:g}", vh::Integrator::kDefaultMaxSubstep);
+  CLI::Option *state_opt = nullptr, *current_opt = nullptr, *current_file_opt = nullptr;
 };
 
-// Comma-separated finite numbers, exactly n of them; the option is named in
-// the error because the user typed it on the command line, not in a file.
-std::vector<double> numbers(const std::string& text, std::size_t n, const char* option, const char* layout) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t end = std::min(text.find(',', start), text.size());
-    std::string_view s(text.data() + start, end - start);
-    while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-    while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-    double v = 0;
-    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v)) {
-      throw InputError("", 0, fmt::format("{}: '{}' is not {} comma-separated numbers ({})", option, text, n, layout));
-    }
-    out.push_back(v);
-    start = end + 1;
-  }
-  if (out.size() != n) {
-    throw InputError("", 0,
-                     fmt::format("{}: '{}' has {} numbers, expected {} ({})", option, text, out.size(), n, layout));
-  }
-  return out;
-}
+bool given(const CLI::Option* opt) { return opt != nullptr && opt->count() > 0; }
 
-void finite(double v, const char* option) {
-  if (!std::isfinite(v)) throw InputError("", 0, fmt::format("{}: must be a finite number", option));
-}
-
+// SI units (rad, rad/s) as the model uses them, and the command line's degrees.
 ordered_json state_json(const vh::State& s) {
-  return {{"x", s.x}, {"y", s.y}, {"psi", s.psi}, {"u", s.u}, {"v", s.v}, {"r", s.r}};
+  return {{"x", s.x},
+          {"y", s.y},
+          {"psi", s.psi},
+          {"u", s.u},
+          {"v", s.v},
+          {"r", s.r},
+          {"psi_deg", s.psi * 180 / M_PI},
+          {"r_deg_s", s.r * 180 / M_PI}};
 }
 
 void step_command(const StepOptions& o) {
-  finite(o.force, "--force");
-  finite(o.torque, "--torque");
-  finite(o.duration, "--duration");
-  if (o.duration < 0) throw InputError("", 0, "--duration: must be >= 0 (seconds)");
-  if (!(o.substep > 0) || !std::isfinite(o.substep)) throw InputError("", 0, "--substep: must be > 0 (seconds)");
-  if (!o.current.empty() && !o.current_file.empty()) {
+  const double force = parse_number("--force", o.force, kForceRange, "N");
+  const double torque = parse_number("--torque", o.torque, kTorqueRange, "N m");
+  const double duration = parse_number("--duration", o.duration, kDurationRange, "s");
+  const double substep = parse_number("--substep", o.substep, kSubstepRange, "s");
+  if (given(o.current_opt) && given(o.current_file_opt)) {
     throw InputError("", 0, "--current and --current-file: give one of them");
   }
-  const vh::Params p = vh::load_params(o.vehicle);
+  const scenario::Resolved vehicle_file = resolve_input("--vehicle", o.vehicle);
+  const vh::Params p = vh::parse_params(vehicle_file.text, vehicle_file.location);
   vh::State s0;
-  if (!o.state.empty()) {
-    const auto v = numbers(o.state, 6, "--state", "x,y,psi,u,v,r in m, m, rad, m/s, m/s, rad/s");
-    s0 = {v[0], v[1], v[2], v[3], v[4], v[5]};
+  if (given(o.state_opt)) {
+    const auto v = parse_list("--state", o.state,
+                              {{"x", kCoordinateRange, "m"},
+                               {"y", kCoordinateRange, "m"},
+                               {"psi", kHeadingRange, "deg"},
+                               {"u", Range::closed(0, p.max_speed), "m/s"},
+                               {"v", Range::closed(-p.max_speed, p.max_speed), "m/s"},
+                               {"r", kRateRange, "deg/s"}});
+    s0 = {v[0], v[1], v[2] * M_PI / 180, v[3], v[4], v[5] * M_PI / 180};
   }
   vh::Current current;
   ordered_json current_json = {{"kind", "none"}};
-  if (!o.current.empty()) {
-    const auto v = numbers(o.current, 2, "--current", "vx,vy in m/s, earth frame");
+  if (given(o.current_opt)) {
+    const auto v = parse_list("--current", o.current, {{"vx", kCurrentRange, "m/s"}, {"vy", kCurrentRange, "m/s"}});
     current = vh::Current::uniform(v[0], v[1]);
     current_json = {{"kind", "uniform"}, {"vx", v[0]}, {"vy", v[1]}};
-  } else if (!o.current_file.empty()) {
-    current = vh::load_current(o.current_file);
-    current_json = {{"kind", vh::kind_name(current.kind())}, {"file", o.current_file}};
+  } else if (given(o.current_file_opt)) {
+    const std::string file = resolve_input_path("--current-file", o.current_file);
+    current = vh::load_current(file);
+    current_json = {{"kind", vh::kind_name(current.kind())}, {"file", file}};
   }
 
-  const vh::Input in{o.force, o.torque};
-  const vh::Integrator integ(p, current, o.substep);
-  const vh::State s1 = integ.advance(s0, in, o.duration);
-  const int n = integ.substeps(o.duration);
+  // Equal RK4 sub-steps of at most --substep: with the ranges above at most
+  // 86400 / 0.001 = 8.64e7 of them, so none is ever longer than --substep.
+  const vh::Input in{force, torque};
+  const vh::Integrator integ(p, current, substep);
+  const int n = integ.substeps(duration);
+  if (n < 0 || (n > 0 && duration / n > substep * (1 + 1e-9))) {
+    throw std::logic_error(fmt::format("{} s in {} sub-steps exceeds the sub-step {} s", duration, n, substep));
+  }
+  const vh::State s1 = integ.advance(s0, in, duration);
 
   Report rep(true);
   auto& d = rep.data();
-  d["vehicle"] = {{"name", p.name}, {"file", p.source}, {"stand_in", p.stand_in}};
-  d["input"] = {{"force", o.force}, {"torque", o.torque}, {"duration", o.duration}};
+  d["vehicle"] = {{"name", p.name}, {"file", vehicle_file.location}, {"stand_in", p.stand_in}};
+  d["input"] = {{"force", force}, {"torque", torque}, {"duration", duration}};
   d["current"] = current_json;
-  d["integrator"] = {{"method", "rk4"}, {"substeps", n}, {"substep", n ? o.duration / n : 0.0}};
+  d["integrator"] = {{"method", "rk4"},
+                     {"substeps", n},
+                     {"substep", n ? ordered_json(duration / n) : ordered_json()},
+                     {"max_substep", substep}};
+  d["units"] = {{"x", "m"},   {"y", "m"},     {"psi", "rad"},         {"u", "m/s"},
+                {"v", "m/s"}, {"r", "rad/s"}, {"psi_deg", "deg"}, {"r_deg_s", "deg/s"}};
   d["initial"] = state_json(s0);
   d["final"] = state_json(s1);
+  d["above_max_speed"] = std::abs(s1.u) > p.max_speed;
   rep.print();
 }
 
@@ -113,16 +124,36 @@ void add_vehicle_commands(CLI::App& app) {
     static StepOptions o;
     static bool json = true;  // accepted for uniformity; the output is always JSON
     auto* c = veh->add_subcommand("step", "integrate eqs. (1)-(2) with F and G held constant; print the final state");
-    c->add_option("--vehicle", o.vehicle, "vehicle file (models/vehicles/*.yaml)")->required()->check(CLI::ExistingFile);
-    c->add_option("--force,-F", o.force, "surge force F, N")->required();
-    c->add_option("--torque,-G", o.torque, "yaw torque G, N m")->required();
-    c->add_option("--duration,-T", o.duration, "integration time, s")->required();
-    c->add_option("--state", o.state, "initial state x,y,psi,u,v,r (default: at rest at the origin)");
-    c->add_option("--current", o.current, "uniform current vx,vy (m/s, earth frame)");
-    c->add_option("--current-file", o.current_file, "current description (YAML; see docs/vehicle.md)")
-        ->check(CLI::ExistingFile);
-    c->add_option("--substep", o.substep, "largest RK4 sub-step, s (default 0.02)");
-    c->add_flag("--json", json, "print the result as JSON (always on)");
+    auto range = [](const Range& r, std::string_view unit) { return admissible(r, unit); };
+    c->add_option("--vehicle", o.vehicle,
+                  "vehicle file (models/vehicles/*.yaml), found in the working folder, then the project's data (and "
+                  "the built-in copies)")
+        ->type_name("FILE")
+        ->required();
+    c->add_option("--force,-F", o.force, "surge force F, in " + range(kForceRange, "N"))->type_name("N")->required();
+    c->add_option("--torque,-G", o.torque, "yaw torque G, in " + range(kTorqueRange, "N m"))->type_name("NM")->required();
+    c->add_option("--duration,-T", o.duration,
+                  "integration time, in " + range(kDurationRange, "s") + ", in equal RK4 sub-steps of at most --substep")
+        ->type_name("S")
+        ->required();
+    o.state_opt = c->add_option("--state", o.state,
+                                "initial state x,y,psi,u,v,r in m, m, deg, m/s, m/s, deg/s: x, y in [-1e+07, 1e+07] m, psi "
+                                "in [-360, 360] deg, u in [0, the vehicle's max_speed] m/s, v in [-max_speed, max_speed] "
+                                "m/s, r in [-180, 180] deg/s (default: at rest at the origin, heading 0)")
+                      ->type_name("LIST");
+    o.current_opt = c->add_option("--current", o.current,
+                                  "uniform current vx,vy, earth frame, each in " + range(kCurrentRange, "m/s") +
+                                      " (default: still water)")
+                        ->type_name("LIST");
+    o.current_file_opt = c->add_option("--current-file", o.current_file,
+                                       "current description (YAML; see docs/vehicle.md), found in the working folder, "
+                                       "then the project's data")
+                             ->type_name("FILE");
+    c->add_option("--substep", o.substep, "largest RK4 sub-step, in " + range(kSubstepRange, "s"))
+        ->type_name("S")
+        ->capture_default_str();
+    c->add_flag("--json", json, "print the result as JSON (always on); psi and r in rad and rad/s, also in deg and deg/s");
+    c->footer("Exit codes: 0 the final state printed; 2 bad input (nothing printed); 1 internal error.");
     c->callback([] { step_command(o); });
   }
 }

@@ -1,6 +1,6 @@
 // `shoal design check|verify` as users meet them: a certificate that holds
 // passes, a destabilizing gain set is refused with rho(M) >= 1 reported and
-// exit 1, bad input is one message and exit 2.
+// exit 3 (not certified), bad input is one message and exit 2.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -22,8 +22,8 @@ const std::string kShipped = kRoot + "/models/gains/reduced_box.yaml";
 
 TEST(DesignCli, ReducedBoxPathFollowingCertificateRechecks) {
   const auto r = run_shoal("design check " + kShipped + " --json");
-  // The other three laws do not certify yet (docs/design.md): exit 1.
-  EXPECT_EQ(r.code, 1) << r.err;
+  // The other three laws do not certify yet (docs/design.md): exit 3.
+  EXPECT_EQ(r.code, 3) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["laws"][0]["law"], "path_following") << r.out;
   EXPECT_TRUE(j["laws"][0]["valid"].get<bool>()) << r.out;
@@ -41,7 +41,7 @@ TEST(DesignCli, DestabilizingGainsAreRefusedWithRhoReported) {
   std::ofstream(path) << text;
   const auto r = run_shoal("design check " + path.string() + " --uncertainty " + kRoot +
                            "/models/uncertainty/paper_auv_reduced.yaml");
-  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.code, 3) << r.err;
   const std::smatch m = [&] {
     std::smatch s;
     std::regex_search(r.out, s, std::regex(R"(path_following\s+NOT certified\s+rho\(M\) ([0-9.]+))"));
@@ -150,7 +150,7 @@ TEST(DesignCli, AStartShapeOtherThanTheCertificatesDoesNotCheck) {
   std::ofstream(path) << edited;
   const auto r = run_shoal("design check " + kSmallBox + " --vehicle " + kRoot + "/models/vehicles/paper_auv.yaml --uncertainty " +
                            path.string());
-  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
   EXPECT_NE(r.out.find("the box echoed in the certificate differs"), std::string::npos) << r.out;
 }
 
@@ -167,7 +167,7 @@ TEST(DesignCli, SectorBoundCertificateCutIntoGainPiecesIsRefused) {
                               "$1      sector: [1.01, 1.01]\n");
   ASSERT_NE(edited, before);
   const auto r = check_edited_small_box(edited, "sector_cut.yaml");
-  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.out.find("FAIL formation"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("the stored cuts are not the model's"), std::string::npos) << r.out;
 }
@@ -211,7 +211,7 @@ TEST(DesignCli, GatheringCertificateEditedOutOfItsWindowFormIsRefused) {
       "$1      window: false\n");
   ASSERT_NE(edited, text);
   const auto r = check_edited_small_box(edited, "gathering_not_window.yaml");
-  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_EQ(r.code, 3) << r.out << r.err;
   EXPECT_NE(r.out.find("FAIL gathering"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("not a window certificate"), std::string::npos) << r.out;
 }
@@ -266,7 +266,7 @@ TEST(DesignCli, AnEditedCertificateDoesNotCheck) {
     const auto path = shoal::test::cli_scratch("smaller_bound.yaml");
     std::ofstream(path) << edited;
     const auto r = run_shoal("design check " + path.string() + flags);
-    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.code, 3);
     EXPECT_NE(r.out.find("FAIL path_following"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("bound on y1"), std::string::npos) << r.out;
   }
@@ -276,7 +276,7 @@ TEST(DesignCli, AnEditedCertificateDoesNotCheck) {
     const auto r = run_shoal("design check " + path.string() + " --vehicle " + kRoot +
                              "/models/vehicles/paper_auv.yaml --uncertainty " + kRoot +
                              "/models/uncertainty/paper_auv.yaml");
-    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.code, 3);
     EXPECT_NE(r.out.find("differs from the uncertainty file"), std::string::npos) << r.out;
   }
 }
