@@ -117,15 +117,22 @@ std::filesystem::path working_folder() {
   return ec ? std::filesystem::path(".") : here;
 }
 
+// "; the working folder is /tmp/x" for a relative path, else nothing.
+std::string in_working_folder(const std::string& path) {
+  if (std::filesystem::path(path).is_absolute()) return "";
+  return fmt::format("; the working folder is {}", working_folder().string());
+}
+
 }  // namespace
 
 scenario::Resolved resolve_input(std::string_view option, const std::string& path) {
   if (path.empty()) fail(option, "empty path");
   const scenario::ResourceResolver resolver = scenario::ResourceResolver::standard();
   if (auto r = resolver.resolve(path, std::filesystem::path())) return *r;
-  // The search list with the working folder spelled out, so that the message
-  // says where "models/x.yaml" was looked for.
-  fail(option, fmt::format("cannot find '{}' (looked in: {})", path, resolver.search_list(path, working_folder())));
+  // The search list as the scenario reader prints it, and the working folder
+  // spelled out, so that the message says where "models/x.yaml" was looked for.
+  fail(option, fmt::format("cannot find '{}' (looked in: {}{})", path, resolver.search_list(path, std::filesystem::path()),
+                           in_working_folder(path)));
 }
 
 std::string resolve_input_path(std::string_view option, const std::string& path) {
@@ -139,8 +146,8 @@ std::string resolve_input_path(std::string_view option, const std::string& path)
     if (fs::is_regular_file(w, ec)) return w.string();
   }
   std::string list;
-  for (const auto& w : where) list += (list.empty() ? "" : ", ") + (w.is_relative() ? working_folder() / w : w).string();
-  fail(option, fmt::format("cannot find the file '{}' (looked in: {})", path, list));
+  for (const auto& w : where) list += (list.empty() ? "" : ", ") + w.string();
+  fail(option, fmt::format("cannot find the file '{}' (looked in: {}{})", path, list, in_working_folder(path)));
 }
 
 void check_output_path(std::string_view option, const std::string& path) {

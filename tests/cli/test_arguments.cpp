@@ -145,13 +145,17 @@ TEST(CliArguments, RelativeInputsAreFoundInTheWorkingFolderThenTheProject) {
 TEST(CliArguments, AMissingInputSaysWhereItLooked) {
   in_empty_folder("missing", [](const fs::path& dir) {
     const std::string m = refusal([] { shoal::cli::resolve_input("--vehicle", "models/vehicles/nope.yaml"); });
-    EXPECT_EQ(m.rfind("--vehicle: cannot find 'models/vehicles/nope.yaml'", 0), 0u) << m;
-    EXPECT_NE(m.find((fs::canonical(dir) / "models/vehicles/nope.yaml").string()), std::string::npos) << m;
-    EXPECT_NE(m.find((fs::path(SHOAL_SOURCE_DIR) / "models/vehicles/nope.yaml").string()), std::string::npos) << m;
-    EXPECT_NE(m.find("the built-in copies"), std::string::npos) << m;
+    // The scenario reader's search list, then the working folder named.
+    const std::string listed = "--vehicle: cannot find 'models/vehicles/nope.yaml' (looked in: models/vehicles/nope.yaml, " +
+                               (fs::path(SHOAL_SOURCE_DIR) / "models/vehicles/nope.yaml").string() +
+                               ", the built-in copies; the working folder is " + fs::canonical(dir).string() + ")";
+    EXPECT_EQ(m, listed);
     const std::string p = refusal([] { shoal::cli::resolve_input_path("gains", "g.yaml"); });
-    EXPECT_NE(p.find((fs::canonical(dir) / "g.yaml").string()), std::string::npos) << p;
-    EXPECT_NE(p.find((fs::path(SHOAL_SOURCE_DIR) / "g.yaml").string()), std::string::npos) << p;
+    EXPECT_EQ(p, "gains: cannot find the file 'g.yaml' (looked in: g.yaml, " + (fs::path(SHOAL_SOURCE_DIR) / "g.yaml").string() +
+                     "; the working folder is " + fs::canonical(dir).string() + ")");
+    // An absolute path is looked for only there.
+    const std::string a = refusal([&] { shoal::cli::resolve_input_path("gains", (dir / "g.yaml").string()); });
+    EXPECT_EQ(a, "gains: cannot find the file '" + (dir / "g.yaml").string() + "' (looked in: " + (dir / "g.yaml").string() + ")");
     EXPECT_NE(refusal([] { shoal::cli::resolve_input("--path", ""); }).find("--path: empty path"), std::string::npos);
   });
 }

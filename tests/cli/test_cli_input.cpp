@@ -252,8 +252,9 @@ TEST(CliInput, AMissingFileSaysWhereItLooked) {
     EXPECT_EQ(r.code, kBadInput) << c.args;
     EXPECT_EQ(lines(r.err), 1u) << r.err;
     EXPECT_NE(r.err.find(c.option + ": cannot find"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find(here + "/" + c.file), std::string::npos) << r.err;           // the working folder
-    EXPECT_NE(r.err.find(kRoot + "/" + c.file), std::string::npos) << r.err;          // the project's data
+    EXPECT_NE(r.err.find("(looked in: " + c.file + ", "), std::string::npos) << r.err;  // the working folder
+    EXPECT_NE(r.err.find(kRoot + "/" + c.file), std::string::npos) << r.err;            // the project's data
+    EXPECT_NE(r.err.find("the working folder is " + here + ")"), std::string::npos) << r.err;
   }
 }
 
