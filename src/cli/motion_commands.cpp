@@ -33,6 +33,7 @@
 #include "guidance/lawnmower.h"
 #include "sim/follow.h"
 #include "sim/formation.h"
+#include "sim/mission_output.h"
 #include "vehicle/params_io.h"
 
 namespace shoal::cli {
@@ -298,7 +299,6 @@ ordered_json stats_json(const sim::ErrorStats& e) {
   return {{"max_abs", e.max_abs}, {"rms", e.rms()}, {"samples", e.n}};
 }
 
-ordered_json or_null(std::optional<double> v) { return v ? ordered_json(*v) : ordered_json(); }
 
 ordered_json speed_json(double simulated, double wall) {
   return wall > 0 ? ordered_json(simulated / wall) : ordered_json();
@@ -311,27 +311,15 @@ std::string speed_text(double simulated, double wall) {
 std::string vehicle_name(int i) { return fmt::format("AUV{}", i); }
 
 // One broken rule of the verdict: what, when, who, the figure, and why in words.
-struct Failure {
-  std::string kind;
-  std::optional<double> time;
-  std::vector<std::string> vehicles;
-  std::optional<double> value;
-  std::string reason;
-};
+// One reason a run failed: the mission's type and JSON form (sim/mission_output.h).
+using sim::Failure;
 
 ordered_json failures_json(const std::vector<Failure>& failures) {
   ordered_json out = ordered_json::array();
-  for (const Failure& f : failures) {
-    out.push_back({{"kind", f.kind},
-                   {"time", or_null(f.time)},
-                   {"vehicles", f.vehicles},
-                   {"value", or_null(f.value)},
-                   {"reason", f.reason}});
-  }
+  for (const Failure& f : failures) out.push_back(sim::failure_json(f));
   return out;
 }
 
-// The report is printed; a broken rule then exits 3 with a one-line reason.
 void finish(const char* command, const std::vector<Failure>& failures) {
   if (failures.empty()) return;
   fmt::print(stderr, "shoal: {} failed: {}{}\n", command, failures.front().reason,
