@@ -467,9 +467,7 @@ void formation_command(const PathOptions& po, const RunOptions& o, const Formati
   fo.duration = l.duration;
   fo.transient = l.transient;
   fo.seed = l.seed;
-  fo.leader_noise = fo.leader_noise.scaled(l.noise_scale);
-  fo.distance_noise *= l.noise_scale;
-  fo.bearing_noise *= l.noise_scale;
+  fo.noise = fo.noise.scaled(l.noise_scale);
   fo.record = !o.csv.empty();
   const vehicle::State leader = l.start;
   if (gather_from > 0) {

@@ -7,6 +7,12 @@
 
 namespace shoal::control {
 
+bool ready_for_handover(const vehicle::State& leader, const vehicle::State& follower, const Slot& slot,
+                        const GatheringParams& g) {
+  return within_handover(relative_pose(leader, follower), slot, g) &&
+         (slot_point(leader, slot) - guidance::Vec2(follower.x, follower.y)).norm() < 2 * g.handover_ds;
+}
+
 bool within_handover(const RelativePose& rp, const Slot& slot, const GatheringParams& g, double factor) {
   return std::abs(rp.s - slot.distance) < factor * g.handover_ds &&
          std::abs(modulo_pi(rp.theta - slot.bearing)) < factor * g.handover_dtheta;
@@ -96,8 +102,7 @@ Command Gatherer::update(const vehicle::State& leader, const vehicle::State& f, 
       g_.course_feedback * wrap_angle(course_f - course_cmd) + g_.rate_feedback * (f.r - rate_cmd);
   const Command cmd = saturated_command(*params_, f, fs_raw, gs_raw, sat_, h_);
 
-  const RelativePose rp = relative_pose(leader, f);
-  ready_ = within_handover(rp, slot_, g_) && std::hypot(along_, across_) < 2 * g_.handover_ds;  // the slot itself, not its mirror ahead
+  ready_ = ready_for_handover(leader, f, slot_, g_);
   return cmd;
 }
 

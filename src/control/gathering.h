@@ -26,6 +26,14 @@ namespace shoal::control {
 // times gathering's handover_ds and handover_dtheta.
 bool within_handover(const RelativePose& rp, const Slot& slot, const GatheringParams& g, double factor = 1.0);
 
+// The handover test, the one definition (the gatherer's ready(), `shoal
+// formation`, the mission, `design verify`): inside the handover set against
+// `leader`'s slot, and within 2 handover_ds of the slot point itself (not of
+// its mirror ahead of the leader, which has the same distance and bearing
+// modulo pi).
+bool ready_for_handover(const vehicle::State& leader, const vehicle::State& follower, const Slot& slot,
+                        const GatheringParams& g);
+
 class Gatherer {
  public:
   // m/s: the slowest it goes while the slot moves (for steerage), and the

@@ -20,6 +20,8 @@
 //                            # (m, rad, m/s, rad, rad/s, m/s); without it, fractions of its window bound
 #include <cstdint>
 #include <string>
+
+#include "control/measurement.h"
 #include <vector>
 
 #include "vehicle/vehicle.h"
@@ -32,10 +34,8 @@ struct Interval {
   bool contains(double x) const { return lo <= x && x <= hi; }
 };
 
-struct MeasurementBounds {
-  double s1 = 0, y1 = 0, psi = 0, du = 0, dr = 0;  // path-following errors
-  double distance = 0, bearing = 0;                // formation: per sample of s and theta
-};
+// The measurement errors the box covers (control/measurement.h: the one model).
+using MeasurementBounds = control::MeasurementModel;
 
 // Formation keeping's start set, where the box states one: the follower's
 // errors when the keeper takes over (its feedback and rate observers start

@@ -240,14 +240,7 @@ vehicle::State on_path(const guidance::Path& path, double s, double u, const veh
 }
 
 control::PathErrors leader_errors(BoundedNoise& noise, const MeasurementBounds& b) {
-  // The leader's own errors, uniform within the bounds, drawn in this order.
-  control::PathErrors w;
-  w.s1 = noise.uniform(b.s1);
-  w.y1 = noise.uniform(b.y1);
-  w.psi = noise.uniform(b.psi);
-  w.du = noise.uniform(b.du);
-  w.dr = noise.uniform(b.dr);
-  return w;
+  return control::draw_path_errors(noise, b);  // the leader's own errors
 }
 
 // --- Path following: s1, du, y1, psi, dr --------------------------------------
@@ -504,10 +497,7 @@ RunResult run_avoidance(const control::Gains& g, const UncertaintyBox& box, cons
 // Gatherer::ready()'s test on true states.
 bool admissible(const vehicle::State& l, const vehicle::State& f, const control::Slot& slot,
                 const control::GatheringParams& gp) {
-  const control::RelativePose rp = control::relative_pose(l, f);
-  return std::abs(rp.s - slot.distance) < gp.handover_ds &&
-         std::abs(control::modulo_pi(rp.theta - slot.bearing)) < gp.handover_dtheta &&
-         (control::slot_point(l, slot) - Vec2(f.x, f.y)).norm() < 2 * gp.handover_ds;
+  return control::ready_for_handover(l, f, slot, gp);
 }
 
 // A point on the edge of |along| <= A, |across| <= C (from the slot point,

@@ -23,8 +23,7 @@ FollowResult run_follow(const vehicle::Integrator& integrator, const control::Ga
   const auto t0 = std::chrono::steady_clock::now();
   for (std::uint64_t k = 0; k < periods; ++k) {
     const double t = double(k) * h;
-    const control::PathErrors w{noise.uniform(o.noise.s1), noise.uniform(o.noise.y1), noise.uniform(o.noise.psi),
-                                noise.uniform(o.noise.du), noise.uniform(o.noise.dr)};
+    const control::PathErrors w = control::draw_path_errors(noise, o.noise);
     const bool at_end = law.target_at_end();
     const double target_s = law.target_s();  // where the errors below are measured
     const control::Command c = law.update(x, w);

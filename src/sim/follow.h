@@ -7,27 +7,18 @@
 
 #include "control/gains.h"
 #include "control/path_following.h"
+#include "control/measurement.h"
 #include "guidance/path.h"
 #include "vehicle/integrator.h"
 
 namespace shoal::sim {
 
-// Bounds of the additive measurement errors of eq. (4)'s variables (uniform
-// in [-b, b]). Defaults: a DVL/INS-class navigation solution; the paper gives
-// no numbers, so these are assumptions, documented in docs/control.md.
-struct PathNoise {
-  double s1 = 0.05, y1 = 0.05;  // m
-  double psi = 0.005;           // rad
-  double du = 0.01;             // m/s
-  double dr = 0.002;            // rad/s
-  PathNoise scaled(double f) const { return {s1 * f, y1 * f, psi * f, du * f, dr * f}; }
-};
 
 struct FollowOptions {
   double duration = 300;    // s
   double transient = 100;   // s; statistics start after this
   std::uint64_t seed = 1;
-  PathNoise noise;
+  control::MeasurementModel noise;  // path following's variables only
   bool record = false;      // keep one sample per period
 };
 

@@ -47,10 +47,7 @@ FormationResult run_formation(const vehicle::Integrator& integrator, const contr
     gatherers.emplace_back(params, gains, slot);
   }
   for (int i = 1; i < n; ++i) {
-    const control::RelativePose rp = control::relative_pose(x[i - 1], x[i]);
-    keeping[i] = control::within_handover(rp, slot, gains.gathering) &&
-                 (control::slot_point(x[i - 1], slot) - guidance::Vec2(x[i].x, x[i].y)).norm() <
-                     2 * gains.gathering.handover_ds;
+    keeping[i] = control::ready_for_handover(x[i - 1], x[i], slot, gains.gathering);
     if (keeping[i]) r.followers[i - 1].handover_time = 0;
   }
   BoundedNoise noise(o.seed);
@@ -65,9 +62,7 @@ FormationResult run_formation(const vehicle::Integrator& integrator, const contr
   for (std::uint64_t k = 0; k < periods; ++k) {
     const double t = double(k) * h;
     // Commands at t_k.
-    const control::PathErrors w{noise.uniform(o.leader_noise.s1), noise.uniform(o.leader_noise.y1),
-                                noise.uniform(o.leader_noise.psi), noise.uniform(o.leader_noise.du),
-                                noise.uniform(o.leader_noise.dr)};
+    const control::PathErrors w = control::draw_path_errors(noise, o.noise);
     const bool at_end = leader.target_at_end();
     const control::Command lc = leader.update(x[0], w);
     u[0] = lc.input;
@@ -120,8 +115,8 @@ FormationResult run_formation(const vehicle::Integrator& integrator, const contr
       for (int i = 1; i < n; ++i) {
         const control::RelativePose rp = control::relative_pose(x[i - 1], x[i]);
         // Named draws: the order of two calls inside one argument list is unspecified.
-        const double ws = noise.uniform(o.distance_noise);
-        const double wt = noise.uniform(o.bearing_noise);
+        const double ws = noise.uniform(o.noise.distance);
+        const double wt = noise.uniform(o.noise.bearing);
         keepers[i].observe(rp.s + ws, rp.theta + wt);
         r.followers[i - 1].min_distance = std::min(r.followers[i - 1].min_distance, rp.s);
       }

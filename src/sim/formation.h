@@ -19,9 +19,7 @@ struct FormationOptions {
   double duration = 300;         // s
   double transient = 100;        // s; keeping statistics start this long after handover
   std::uint64_t seed = 1;
-  PathNoise leader_noise;
-  double distance_noise = 0.02;  // m, bound on the measured s
-  double bearing_noise = 0.003;  // rad, bound on the measured theta
+  control::MeasurementModel noise;  // the leader's path errors; each follower's s and theta
   // Follower start states; empty: each starts exactly in its slot.
   std::vector<vehicle::State> starts;
   bool record = false;

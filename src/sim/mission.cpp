@@ -13,6 +13,7 @@
 #include "control/avoidance.h"
 #include "control/formation.h"
 #include "control/gathering.h"
+#include "control/measurement.h"
 #include "common/random.h"
 #include "control/path_following.h"
 #include "control/saturation.h"
@@ -252,6 +253,7 @@ class Executive {
   std::vector<Mode> leader_modes_, follower_modes_;
   bool finished_ = false;
   vehicle::State reference_;  // group_reference() of the current period
+  const control::MeasurementModel measurement_ = control::MeasurementModel{}.scaled(s_.noise_scale);
 };
 
 bool Executive::outage(int v, double t) const {
@@ -893,11 +895,7 @@ void Executive::decide(Auv& a, double t) {
 control::Command Executive::command(Auv& a) {
   control::Command c;
   const Mode m = a.mode();
-  const auto& nb = control::PathErrors{};
-  const sim::PathNoise pn = sim::PathNoise{}.scaled(s_.noise_scale);
-  const control::PathErrors w{noise_.uniform(pn.s1), noise_.uniform(pn.y1), noise_.uniform(pn.psi),
-                              noise_.uniform(pn.du), noise_.uniform(pn.dr)};
-  (void)nb;
+  const control::PathErrors w = control::draw_path_errors(noise_, measurement_);
   if (m == Mode::S || a.done) {
     a.done = m == Mode::S;
     return c;  // surfaced: no thrust
@@ -1008,8 +1006,8 @@ MissionResult Executive::run() {
       for (std::size_t i = 1; i < n; ++i) {
         Auv& a = auv_[i];
         const control::RelativePose rp = control::relative_pose(auv_[a.leader].x, a.x);
-        const double ws = noise_.uniform(0.02 * s_.noise_scale);
-        const double wt = noise_.uniform(0.003 * s_.noise_scale);
+        const double ws = noise_.uniform(measurement_.distance);
+        const double wt = noise_.uniform(measurement_.bearing);
         a.keeper->observe(rp.s + ws, rp.theta + wt);
       }
       const double t_sub = (double(k) + double(nu + 1) / mu) * h;
