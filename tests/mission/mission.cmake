@@ -5,3 +5,9 @@ gtest_discover_tests(shoal_mission_tests DISCOVERY_TIMEOUT 60)
 add_executable(shoal_mission_run_tests ${CMAKE_CURRENT_LIST_DIR}/test_mission.cpp ${CMAKE_CURRENT_LIST_DIR}/test_failures.cpp ${CMAKE_CURRENT_LIST_DIR}/test_decisions.cpp)
 target_link_libraries(shoal_mission_run_tests PRIVATE shoal_sim shoal_report shoal_test_support GTest::gtest_main)
 gtest_discover_tests(shoal_mission_run_tests DISCOVERY_TIMEOUT 60)
+
+# The mission loop's allocation test replaces global operator new/delete: a binary of its own.
+add_executable(shoal_mission_alloc_tests ${CMAKE_CURRENT_LIST_DIR}/test_mission_alloc.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/../support/counting_new.cpp)
+target_link_libraries(shoal_mission_alloc_tests PRIVATE shoal_sim shoal_test_support GTest::gtest_main)
+gtest_discover_tests(shoal_mission_alloc_tests DISCOVERY_TIMEOUT 60)
