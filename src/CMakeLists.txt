@@ -89,7 +89,11 @@ add_library(shoal_sim
   sim/follow.cpp
   sim/formation.cpp
   sim/range_sensor.cpp
-  sim/mission.cpp
+  sim/executive_setup.cpp
+  sim/executive_world.cpp
+  sim/executive_link.cpp
+  sim/executive_decide.cpp
+  sim/executive_laws.cpp
   sim/mission_output.cpp
   sim/mission_setup.cpp
 )
