@@ -125,6 +125,23 @@ std::string in_working_folder(const std::string& path) {
 
 }  // namespace
 
+vehicle::State parse_state(std::string_view option, std::string_view text, double max_speed) {
+  const auto v = parse_list(option, text,
+                            {{"x", kCoordinateRange, "m"},
+                             {"y", kCoordinateRange, "m"},
+                             {"psi", kHeadingRange, "deg"},
+                             {"u", Range::closed(0, max_speed), "m/s"},
+                             {"v", Range::closed(-max_speed, max_speed), "m/s"},
+                             {"r", kRateRange, "deg/s"}});
+  return {v[0], v[1], v[2] * M_PI / 180, v[3], v[4], v[5] * M_PI / 180};
+}
+
+std::string state_help(std::string_view default_text) {
+  return fmt::format("initial state x,y,psi,u,v,r in m, m, deg, m/s, m/s, deg/s: x, y in {} m, psi in {} deg, u in [0, "
+                     "the vehicle's max_speed] m/s, v in [-max_speed, max_speed] m/s, r in {} deg/s (default: {})",
+                     kCoordinateRange.text(), kHeadingRange.text(), kRateRange.text(), default_text);
+}
+
 scenario::Resolved resolve_input(std::string_view option, const std::string& path) {
   if (path.empty()) fail(option, "empty path");
   const scenario::ResourceResolver resolver = scenario::ResourceResolver::standard();

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "scenario/scenario_io.h"
+#include "vehicle/vehicle.h"
 
 namespace shoal::cli {
 
@@ -57,6 +58,19 @@ std::vector<double> parse_list(std::string_view option, std::string_view text, c
 // A file named on the command line: its text and where it was found. Looked
 // for as a scenario's references are: the working folder, then the project's
 // source folder, then the built-in copies; the message lists where it looked.
+// The ranges every command shares.
+inline const Range kCoordinateRange = Range::closed(-kMaxCoordinate, kMaxCoordinate);  // m
+inline const Range kHeadingRange = Range::closed(-360, 360);                           // deg
+inline const Range kRateRange = Range::closed(-180, 180);                              // deg/s
+
+// A vehicle state x,y,psi,u,v,r on the command line, headings and rates in
+// degrees (as in scenarios): x, y in kCoordinateRange m, psi in kHeadingRange
+// deg, u in [0, max_speed] m/s, v in [-max_speed, max_speed] m/s, r in
+// kRateRange deg/s; returned in SI units (rad, rad/s).
+vehicle::State parse_state(std::string_view option, std::string_view text, double max_speed);
+// Its help line, ending in "(default: <default_text>)".
+std::string state_help(std::string_view default_text);
+
 scenario::Resolved resolve_input(std::string_view option, const std::string& path);
 // The same, for commands that need a path on disk (they read it themselves):
 // the working folder, then the project's source folder.

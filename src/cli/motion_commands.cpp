@@ -47,15 +47,12 @@ using nlohmann::ordered_json;
 const Range kLineRange = Range::closed(1, kMaxPathLength);      // m
 const Range kCircleRange = Range::closed(5, 2000);              // m: five laps at most 62.8 km
 const Range kSpacingRange = Range::closed(1, 1000);             // m
-const Range kHeadingRange = Range::closed(-360, 360);           // deg
 const Range kDurationRange = Range::closed(1, kMaxDuration);    // s
 const Range kTransientRange = Range::closed(0, kMaxDuration);   // s
 const Range kNoiseScaleRange = Range::closed(0, 100);           // factor
 const Range kMaxY1Range = Range::positive_up_to(1000);          // m
 const Range kMinSeparationRange = Range::closed(0, 100);        // m
 const Range kGatherFromRange = Range::closed(0, 1000);          // m
-const Range kCoordinateRange = Range::closed(-kMaxCoordinate, kMaxCoordinate);  // m
-const Range kRateRange = Range::closed(-180, 180);              // deg/s
 constexpr long long kMaxFollowers = 50;
 constexpr double kDurationMargin = 60;  // s beyond the time the target needs for the path
 
@@ -116,10 +113,7 @@ void add_run_options(CLI::App* c, RunOptions& o) {
       ->type_name("FILE")
       ->capture_default_str();
   c->add_option("--gains", o.gains, "gains file, found like --vehicle")->type_name("FILE")->capture_default_str();
-  o.start_opt = c->add_option("--start", o.start,
-                "initial state x,y,psi,u,v,r in m, m, deg, m/s, m/s, deg/s: x, y in [-1e+07, 1e+07] m, psi in "
-                "[-360, 360] deg, u in [0, the vehicle's max_speed] m/s, v in [-max_speed, max_speed] m/s, r in "
-                "[-180, 180] deg/s (default: at the path start, on course, at the gains' nominal speed)")
+  o.start_opt = c->add_option("--start", o.start, state_help("at the path start, on course, at the gains' nominal speed"))
       ->type_name("LIST");
   o.duration_opt = c->add_option("--duration", o.duration,
                 fmt::format("{} (default: the time the target needs for the path at the gains' nominal speed + {:g} s, "
@@ -260,15 +254,7 @@ vehicle::State start_state(const std::string* text, const guidance::Path& path, 
     x.u = speed;
     return x;
   }
-  const Range u_range = Range::closed(0, params.max_speed), v_range = Range::closed(-params.max_speed, params.max_speed);
-  const auto v = parse_list("--start", *text,
-                            {{"x", kCoordinateRange, "m"},
-                             {"y", kCoordinateRange, "m"},
-                             {"psi", kHeadingRange, "deg"},
-                             {"u", u_range, "m/s"},
-                             {"v", v_range, "m/s"},
-                             {"r", kRateRange, "deg/s"}});
-  return {v[0], v[1], v[2] * M_PI / 180, v[3], v[4], v[5] * M_PI / 180};
+  return parse_state("--start", *text, params.max_speed);
 }
 
 std::string csv_of(const std::vector<std::vector<vehicle::State>>& tracks, double h) {

@@ -29,9 +29,6 @@ const Range kDurationRange = Range::closed(0, kMaxDuration);    // s
 // speed (docs/vehicle.md); below 1 ms a day of simulated time would be more
 // than 8.64e7 steps.
 const Range kSubstepRange = Range::closed(0.001, 0.2);
-const Range kCoordinateRange = Range::closed(-kMaxCoordinate, kMaxCoordinate);  // m
-const Range kHeadingRange = Range::closed(-360, 360);           // deg
-const Range kRateRange = Range::closed(-180, 180);              // deg/s
 const Range kCurrentRange = Range::closed(-5, 5);               // m/s per component: the strongest tidal streams
 
 struct StepOptions {
@@ -66,14 +63,7 @@ void step_command(const StepOptions& o) {
   const vh::Params p = vh::parse_params(vehicle_file.text, vehicle_file.location);
   vh::State s0;
   if (given(o.state_opt)) {
-    const auto v = parse_list("--state", o.state,
-                              {{"x", kCoordinateRange, "m"},
-                               {"y", kCoordinateRange, "m"},
-                               {"psi", kHeadingRange, "deg"},
-                               {"u", Range::closed(0, p.max_speed), "m/s"},
-                               {"v", Range::closed(-p.max_speed, p.max_speed), "m/s"},
-                               {"r", kRateRange, "deg/s"}});
-    s0 = {v[0], v[1], v[2] * M_PI / 180, v[3], v[4], v[5] * M_PI / 180};
+    s0 = parse_state("--state", o.state, p.max_speed);
   }
   vh::Current current;
   ordered_json current_json = {{"kind", "none"}};
@@ -136,10 +126,7 @@ void add_vehicle_commands(CLI::App& app) {
                   "integration time, in " + range(kDurationRange, "s") + ", in equal RK4 sub-steps of at most --substep")
         ->type_name("S")
         ->required();
-    o.state_opt = c->add_option("--state", o.state,
-                                "initial state x,y,psi,u,v,r in m, m, deg, m/s, m/s, deg/s: x, y in [-1e+07, 1e+07] m, psi "
-                                "in [-360, 360] deg, u in [0, the vehicle's max_speed] m/s, v in [-max_speed, max_speed] "
-                                "m/s, r in [-180, 180] deg/s (default: at rest at the origin, heading 0)")
+    o.state_opt = c->add_option("--state", o.state, state_help("at rest at the origin, heading 0"))
                       ->type_name("LIST");
     o.current_opt = c->add_option("--current", o.current,
                                   "uniform current vx,vy, earth frame, each in " + range(kCurrentRange, "m/s") +

@@ -23,9 +23,15 @@ inline std::filesystem::path cli_scratch(const std::string& name = "") {
   return name.empty() ? dir : dir / name;
 }
 
-inline Outcome run_shoal(const std::string& args) {
+// The binary with `args`, run from `cwd` (empty: the test's working folder),
+// as a shell would: stdout captured, stderr to a file, exit code decoded.
+inline Outcome run_shoal_in(const std::filesystem::path& cwd, const std::string& args) {
   const std::string err_file = (cli_scratch() / ("err" + std::to_string(::getpid()))).string();
-  const std::string cmd = std::string(SHOAL_EXE) + " " + args + " 2>" + err_file;
+  std::string quoted_cwd = "'";
+  for (char c : cwd.string()) quoted_cwd += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  quoted_cwd += "'";
+  const std::string cmd =
+      (cwd.empty() ? std::string() : "cd " + quoted_cwd + " && ") + SHOAL_EXE + " " + args + " 2>" + err_file;
   Outcome r{};
   FILE* p = ::popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
@@ -36,5 +42,7 @@ inline Outcome run_shoal(const std::string& args) {
   r.err.assign(std::istreambuf_iterator<char>(e), {});
   return r;
 }
+
+inline Outcome run_shoal(const std::string& args) { return run_shoal_in({}, args); }
 
 }  // namespace shoal::test

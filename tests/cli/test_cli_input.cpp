@@ -33,20 +33,7 @@ constexpr int kBadInput = 2, kFailed = 3;
 
 Outcome run(const std::string& args) { return shoal::test::run_shoal(args); }
 
-// The binary run from `dir` as the working folder.
-Outcome run_in(const fs::path& dir, const std::string& args) {
-  const std::string err_file = (shoal::test::cli_scratch() / ("err_in" + std::to_string(::getpid()))).string();
-  const std::string cmd = "cd '" + dir.string() + "' && " + SHOAL_EXE + " " + args + " 2>" + err_file;
-  Outcome r{};
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
+Outcome run_in(const fs::path& dir, const std::string& args) { return shoal::test::run_shoal_in(dir, args); }
 
 // A fresh empty folder outside the project.
 fs::path empty_folder(const std::string& name) {

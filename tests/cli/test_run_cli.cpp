@@ -29,26 +29,8 @@ fs::path workdir(const std::string& name) {
   return p;
 }
 
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 // Runs shoal with `cwd` as its working folder.
-Outcome run_in(const fs::path& cwd, const std::string& args) {
-  const std::string err_file = (shoal::test::cli_scratch() / ("err_run" + std::to_string(::getpid()))).string();
-  const std::string cmd = "cd " + quoted(cwd.string()) + " && " + SHOAL_EXE + " " + args + " 2>" + err_file;
-  Outcome r{};
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
-}
+Outcome run_in(const fs::path& cwd, const std::string& args) { return shoal::test::run_shoal_in(cwd, args); }
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
