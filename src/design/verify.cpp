@@ -14,6 +14,7 @@
 #include "control/saturation.h"
 #include "guidance/path.h"
 #include "vehicle/integrator.h"
+#include "vehicle/sampled_hold.h"
 
 // Why these loops and not sim::run_follow / sim::run_formation: both drive the
 // controller and the plant with one parameter set (the integrator's), draw
@@ -213,8 +214,10 @@ struct RunResult {
 bool advance_pair(RunResult& r, const vehicle::Integrator& plant, const vehicle::Integrator& leader_plant,
                   vehicle::State& xf, vehicle::State& xl, const vehicle::Input& f_in, const vehicle::Input& l_in,
                   double h) {
-  xl = leader_plant.advance(xl, l_in, h);
-  xf = plant.advance(xf, f_in, h);
+  vehicle::hold_period(2, h, 1, [&](int i, double dt) {
+    if (i == 0) xl = leader_plant.advance(xl, l_in, dt);
+    else xf = plant.advance(xf, f_in, dt);
+  }, [](int) {});
   return !r.diverged(xf) && !r.diverged(xl);
 }
 
@@ -306,7 +309,7 @@ RunResult run_path_following(const control::Gains& g, const UncertaintyBox& box,
     }
     ++r.periods;
     r.saturated += c.saturated;
-    x = plant.advance(x, c.input, h);
+    vehicle::hold_period(h, [&](double dt) { x = plant.advance(x, c.input, dt); });
     if (r.diverged(x)) break;
   }
   return r;
@@ -321,7 +324,6 @@ RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, cons
   const control::Slot slot = control::Slot::left();
   const double h = g.h;
   const int mu = g.formation.mu;
-  const double dt = h / mu;
   const guidance::Path path =
       arc(d.curvature * box.leader_curvature, path_length(kStartArc + d.speed * o.duration + 100));
   control::PathFollower leader_law(model, g, &path, kStartArc);
@@ -377,9 +379,11 @@ RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, cons
     const control::Command fc = keeper.update(xf);
     ++r.periods;
     r.saturated += fc.saturated;
-    for (int nu = 0; nu < mu; ++nu) {
-      xl = leader_plant.advance(xl, lc.input, dt);
-      xf = plant.advance(xf, fc.input, dt);
+    const auto advance = [&](int i, double step) {
+      if (i == 0) xl = leader_plant.advance(xl, lc.input, step);
+      else xf = plant.advance(xf, fc.input, step);
+    };
+    vehicle::hold_period(2, h, mu, advance, [&](int nu) {
       const control::RelativePose rp = control::relative_pose(xl, xf);
       const double es = rp.s - slot.distance, et = control::modulo_pi(rp.theta - slot.bearing);
       // The excitation pattern: the sign of the rate observer's weight of this sample.
@@ -387,7 +391,7 @@ RunResult run_formation(const control::Gains& g, const UncertaintyBox& box, cons
       const double ns = adversarial(d, kDistance, mb.distance, es, alt_s);
       const double nt = adversarial(d, kBearing, mb.bearing, et, alt_t);
       keeper.observe(rp.s + ns, rp.theta + nt);
-    }
+    });
     if (r.diverged(xf) || r.diverged(xl)) break;
   }
   return r;

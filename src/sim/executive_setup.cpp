@@ -1,5 +1,6 @@
 // The executive's start-up (supervisors checked, events and modes bound, the fleet) and its loop.
 #include "sim/executive.h"
+#include "vehicle/sampled_hold.h"
 
 #include <fmt/format.h>
 
@@ -206,8 +207,8 @@ MissionResult Executive::run() {
         r_.avoid.ds.add(rp.s - s_.slot_distance);
       }
     }
-    for (int nu = 0; nu < mu; ++nu) {
-      for (auto& a : auv_) a.x = a.integrator->advance(a.x, a.u, h / mu);
+    const auto advance = [&](int i, double dt) { auv_[i].x = auv_[i].integrator->advance(auv_[i].x, auv_[i].u, dt); };
+    vehicle::hold_period(static_cast<int>(n), h, mu, advance, [&](int nu) {
       for (std::size_t i = 1; i < n; ++i) {
         Auv& a = auv_[i];
         const control::RelativePose rp = control::relative_pose(auv_[a.leader].x, a.x);
@@ -226,7 +227,7 @@ MissionResult Executive::run() {
           note_closest(r_.clearance, d, 0.0, t_sub, int(i), int(o));
         }
       }
-    }
+    });
   }
   r_.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r_.simulated_seconds = double(k) * h;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/random.h"
+#include "vehicle/sampled_hold.h"
 
 namespace shoal::sim {
 
@@ -40,7 +41,7 @@ FollowResult run_follow(const vehicle::Integrator& integrator, const control::Ga
     }
     ++r.periods;
     r.saturated_periods += c.saturated;
-    x = integrator.advance(x, c.input, h);
+    vehicle::hold_period(h, [&](double dt) { x = integrator.advance(x, c.input, dt); });
   }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.simulated_seconds = double(periods) * h;

@@ -1,5 +1,7 @@
 #include "sim/formation.h"
 
+#include "vehicle/sampled_hold.h"
+
 #include <chrono>
 #include <cmath>
 
@@ -110,8 +112,8 @@ FormationResult run_formation(const vehicle::Integrator& integrator, const contr
       for (int i = 0; i < n; ++i) r.tracks[i].push_back(x[i]);
     }
     // Hold over [t_k, t_k + h), sampling distance and bearing mu times.
-    for (int nu = 0; nu < mu; ++nu) {
-      for (int i = 0; i < n; ++i) x[i] = integrator.advance(x[i], u[i], dt);
+    const auto advance = [&](int i, double step) { x[i] = integrator.advance(x[i], u[i], step); };
+    vehicle::hold_period(n, h, mu, advance, [&](int nu) {
       for (int i = 1; i < n; ++i) {
         const control::RelativePose rp = control::relative_pose(x[i - 1], x[i]);
         // Named draws: the order of two calls inside one argument list is unspecified.
@@ -131,7 +133,7 @@ FormationResult run_formation(const vehicle::Integrator& integrator, const contr
           }
         }
       }
-    }
+    });
   }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.simulated_seconds = double(periods) * h;
