@@ -75,6 +75,7 @@ target_link_libraries(shoal_design PUBLIC shoal_control PRIVATE yaml-cpp fmt::fm
 add_library(shoal_mission
   mission/supervisor.cpp
   mission/link.cpp
+  mission/relay_role.cpp
 )
 target_include_directories(shoal_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shoal_mission PUBLIC shoal_des shoal_control)
