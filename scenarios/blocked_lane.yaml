@@ -87,6 +87,8 @@ supervisors:                # the paper's models (reconstructed, models/des/)
   leader_spec: models/des/leader_spec.yaml
   follower_plant: models/des/follower_plant.yaml
   follower_spec: models/des/follower_spec.yaml
+  relay_plant: models/des/relay_plant.yaml    # a follower that leads (AUV1): docs/relay-supervisor.md
+  relay_spec: models/des/relay_spec.yaml
 
 detour_clearance: 5         # m, chosen (as in the avoidance tests of docs/control.md)
 wait_timeout: 120           # s, chosen: a vehicle that lost its partner waits this long, then surfaces

@@ -93,6 +93,8 @@ supervisors:                # the paper's models (reconstructed, models/des/)
   leader_spec: models/des/leader_spec.yaml
   follower_plant: models/des/follower_plant.yaml
   follower_spec: models/des/follower_spec.yaml
+  relay_plant: models/des/relay_plant.yaml    # a follower that leads (AUV1): docs/relay-supervisor.md
+  relay_spec: models/des/relay_spec.yaml
 
 link_outages:               # fault injection: AUV2 neither sends nor receives in [300 s, 360 s)
   - {vehicle: AUV2, from: 300, to: 360}

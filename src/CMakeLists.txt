@@ -124,6 +124,8 @@ set(SHOAL_BUILTIN_FILES
   models/des/leader_spec.yaml
   models/des/follower_plant.yaml
   models/des/follower_spec.yaml
+  models/des/relay_plant.yaml
+  models/des/relay_spec.yaml
 )
 list(TRANSFORM SHOAL_BUILTIN_FILES PREPEND "${PROJECT_SOURCE_DIR}/" OUTPUT_VARIABLE shoal_builtin_deps)
 string(REPLACE ";" "," shoal_builtin_arg "${SHOAL_BUILTIN_FILES}")

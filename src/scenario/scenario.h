@@ -99,6 +99,10 @@ struct ModelFile {
 };
 struct Supervisors {
   ModelFile leader_plant, leader_spec, follower_plant, follower_spec;
+  // The relay role of a follower that leads (docs/relay-supervisor.md):
+  // plant follower_plant || relay_plant, specification relay_spec. Optional
+  // keys; absent, the shipped models/des/relay_*.yaml (echoed).
+  ModelFile relay_plant, relay_spec;
 };
 
 struct Scenario {

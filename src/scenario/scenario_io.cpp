@@ -717,11 +717,19 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
     }
   }
   {
-    const Map m(c, top["supervisors"], "supervisors", {"leader_plant", "leader_spec", "follower_plant", "follower_spec"});
+    const Map m(c, top["supervisors"], "supervisors", {"leader_plant", "leader_spec", "follower_plant", "follower_spec"},
+                {"relay_plant", "relay_spec"});
     auto& sv = s.supervisors;
     for (auto [key, slot] : {std::pair{"leader_plant", &sv.leader_plant}, std::pair{"leader_spec", &sv.leader_spec},
-                             std::pair{"follower_plant", &sv.follower_plant}, std::pair{"follower_spec", &sv.follower_spec}}) {
-      slot->model = parse_model(c, m[key], m.path(key), *slot);
+                             std::pair{"follower_plant", &sv.follower_plant}, std::pair{"follower_spec", &sv.follower_spec},
+                             std::pair{"relay_plant", &sv.relay_plant}, std::pair{"relay_spec", &sv.relay_spec}}) {
+      if (m.has(key)) {
+        slot->model = parse_model(c, m[key], m.path(key), *slot);
+      } else {
+        // The optional relay models: the shipped ones, found as a reference would be.
+        const YAML::Node ref(std::string("models/des/") + key + ".yaml");
+        slot->model = parse_model(c, ref, m.path(key), *slot);
+      }
     }
   }
   s.detour_clearance = within(c, top["detour_clearance"], "detour_clearance", 0, kMaxDistance, "m", true);
@@ -826,7 +834,8 @@ std::string write_scenario(const Scenario& s) {
   line("supervisors:");
   const auto& sv = s.supervisors;
   for (auto [key, m] : {std::pair{"leader_plant", &sv.leader_plant}, std::pair{"leader_spec", &sv.leader_spec},
-                        std::pair{"follower_plant", &sv.follower_plant}, std::pair{"follower_spec", &sv.follower_spec}}) {
+                        std::pair{"follower_plant", &sv.follower_plant}, std::pair{"follower_spec", &sv.follower_spec},
+                        std::pair{"relay_plant", &sv.relay_plant}, std::pair{"relay_spec", &sv.relay_spec}}) {
     line(fmt::format("  {}: {}{}", key, str(m->file), found(m->model.source())));
   }
   line("detour_clearance: " + num(s.detour_clearance) + "  # m");
@@ -961,7 +970,9 @@ std::vector<std::string> differences(const Scenario& a, const Scenario& b) {
   for (auto [key, x, y] : {std::tuple{"leader_plant", &sa.leader_plant, &sb.leader_plant},
                            std::tuple{"leader_spec", &sa.leader_spec, &sb.leader_spec},
                            std::tuple{"follower_plant", &sa.follower_plant, &sb.follower_plant},
-                           std::tuple{"follower_spec", &sa.follower_spec, &sb.follower_spec}}) {
+                           std::tuple{"follower_spec", &sa.follower_spec, &sb.follower_spec},
+                           std::tuple{"relay_plant", &sa.relay_plant, &sb.relay_plant},
+                           std::tuple{"relay_spec", &sa.relay_spec, &sb.relay_spec}}) {
     const std::string k = std::string("supervisors.") + key;
     cmp(k, x->file, y->file);
     if (des::write_yaml(x->model) != des::write_yaml(y->model)) d.push_back(k + " (model)");

@@ -28,6 +28,7 @@
 #include "des/checks.h"
 #include "des/synthesis.h"
 #include "mission/message_shadow.h"
+#include "mission/relay_role.h"
 #include "mission/reliable.h"
 #include "mission/supervisor.h"
 #include "sim/string_in_language.h"
@@ -65,6 +66,9 @@ struct Downstream {
   int follower;
   mission::MessageShadow shadow;
   mission::CommandOutbox out;  // commands sent and not yet acknowledged: no new plan until they are
+  // A follower that leads: the supervisor of its relay role for this link
+  // (docs/relay-supervisor.md) decides its commands; the group leader has none.
+  std::optional<mission::RelayRole> relay;
 };
 
 // A follower's status report (mission/reliable.h payload): what its leader
@@ -153,7 +157,7 @@ class Executive {
   guidance::Lawnmower plan_;
   std::vector<Auv> auv_;
   MissionResult r_;
-  std::unique_ptr<des::SynthesisResult> leader_syn_, follower_syn_;
+  std::unique_ptr<des::SynthesisResult> leader_syn_, follower_syn_, relay_syn_;
   BoundEvents leader_ev_, follower_ev_;
   std::vector<Mode> leader_modes_, follower_modes_;
   bool finished_ = false;
@@ -162,7 +166,8 @@ class Executive {
 };
 
 // Start-up: the supervisors, checked, and the events and modes bound to them (executive_setup.cpp).
-des::SynthesisResult synthesize_checked(const des::Automaton& plant, const des::Automaton& spec, const char* who);
+des::SynthesisResult synthesize_checked(const std::vector<const des::Automaton*>& plants, const des::Automaton& spec,
+                                        const char* who);
 BoundEvents bind_leader_events(const mission::Supervisor& sup, const des::Automaton& plant);
 BoundEvents bind_follower_events(const mission::Supervisor& sup, const des::Automaton& plant);
 std::vector<Mode> bind_modes(const mission::Supervisor& sup, const des::Automaton& plant, const char* role);

@@ -21,6 +21,17 @@ bool Executive::fire(Auv& a, des::EventId event, double t, const std::string& no
     return false;
   }
   rec.after = a.sup->state_name();
+  // The relay supervisors of a follower that leads follow its own events.
+  for (Downstream& d : a.downstream) {
+    if (!d.relay) continue;
+    const mission::FireResult rf = d.relay->own(event);
+    if (rf == mission::FireResult::Fired) continue;
+    rec.note += fmt::format("; REFUSED by the relay supervisor for {} ({})", r_.names[d.follower], mission::to_string(rf));
+    if (r_.violations++ == 0) {
+      r_.first_violation_time = t;
+      r_.first_violation_vehicle = a.index;
+    }
+  }
   if (a.sup->plant_state_name() != mode_before) ++r_.mode_switches[a.index];
   if (a.index == 0) {
     r_.leader_string.push_back(rec.event);
@@ -189,41 +200,45 @@ void Executive::tell_followers_side(Auv& a, bool right, double t) {
   }
 }
 
-// A follower that leads (AUV1 of the chain) passes formation commands on by
-// its own situation: its followers keep a formation on it only while it
-// keeps that formation itself, and otherwise gather for the side it gathers
-// for (towards their ideal poses, which move neither with its detour nor
-// with its braking). Relayed as they came, the group leader's messages had
-// AUV2 keep formation on an AUV1 that was on its own detour and then
-// braking to gather: AUV2's distance error grew to 9 m and it closed to
-// 1.6 m. The messages are the follower's shared events: each one is sent
-// only where the follower's specification accepts it (MessageShadow).
+// A follower that leads (AUV1 of the chain) commands its own followers
+// through the supervisor of its relay role (docs/relay-supervisor.md): it
+// reads the follower's latest status report, and phi(x) of the relay
+// supervisor says which command goes now (ranked formation first). Its
+// rules are the ones found by measurement before they were a model: a
+// follower keeps a formation on it only while it keeps that formation
+// itself, and otherwise gathers for the side it gathers for (relayed as
+// they came, the group leader's messages had AUV2 keep formation on an AUV1
+// on its own detour, 1.6 m apart).
 void Executive::drive_followers(Auv& a, double t) {
-  using Ev = mission::MessageShadow::Event;
-  const Mode m = a.mode();
-  if (m == Mode::S || a.done) return;
-  const bool keeping = m == Mode::KLF || m == Mode::KRF;
-  const bool right = keeping ? m == Mode::KRF : a.right_side;
+  using Report = mission::RelayRole::Report;
   for (Downstream& d : a.downstream) {
-    if (!d.out.empty()) continue;  // the last command is not acknowledged yet
+    if (!d.relay || !d.out.empty()) continue;  // the last command is not acknowledged yet
     const mission::StatusView& heard = a.heard[d.follower];
-    if (heard.payload & kDone) continue;
-    Ev target = right ? Ev::MR : Ev::ML;  // gather for that side
-    bool again = false;
-    if (keeping) {
-      if (heard.payload & (right ? kKeepingRight : kKeepingLeft)) continue;
-      // Gathered for the side its leader keeps (its status says so): make
-      // the formation. Again if need be: a follower whose own detour ended
-      // after the formation was made is in G although MFL/MFR was its last
-      // message.
-      if (heard.payload & (right ? kReadyRight : kReadyLeft)) {
-        target = right ? Ev::MFR : Ev::MFL;
-        again = true;
+    const int p = heard.payload;
+    const Report report = !heard.known()            ? Report::Neither
+                          : (p & kDone)              ? Report::Done
+                          : (p & kKeepingLeft)       ? Report::KeepingLeft
+                          : (p & kKeepingRight)      ? Report::KeepingRight
+                          : (p & kReadyLeft)         ? Report::ReadyLeft
+                          : (p & kReadyRight)        ? Report::ReadyRight
+                                                     : Report::Neither;
+    auto c = d.relay->decide(report);
+    for (int i = 0; i < 2 && c; ++i) {
+      if (!d.shadow.allows(*c)) {
+        r_.events.push_back({t, a.index, "-", a.sup->state_name(), a.sup->state_name(), {},
+                             fmt::format("the relay supervisor enables {} to {}, which its specification's shadow "
+                                         "refuses: not sent",
+                                         mission::MessageShadow::kNames[*c], r_.names[d.follower])});
+        if (r_.violations++ == 0) {
+          r_.first_violation_time = t;
+          r_.first_violation_vehicle = a.index;
+        }
+        break;
       }
+      send(a, d, *c, t);
+      d.relay->sent(*c);
+      c = d.relay->next();
     }
-    std::array<Ev, 2> seq;
-    const int n = d.shadow.plan(target, again, seq);
-    for (int i = 0; i < n; ++i) send(a, d, seq[i], t);
   }
 }
 

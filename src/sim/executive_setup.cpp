@@ -81,8 +81,9 @@ std::vector<Mode> bind_modes(const mission::Supervisor& sup, const des::Automato
 // The start-up check: K must be controllable and nonblocking, so that the
 // supervisor is K itself (supC(K) = K); otherwise the run stops with the
 // engine's counterexample, naming the specification.
-des::SynthesisResult synthesize_checked(const des::Automaton& plant, const des::Automaton& spec, const char* who) {
-  const des::CheckReport c = des::check_specification({{&plant}, {&spec}});
+des::SynthesisResult synthesize_checked(const std::vector<const des::Automaton*>& plants, const des::Automaton& spec,
+                                        const char* who) {
+  const des::CheckReport c = des::check_specification({plants, {&spec}});
   const auto word = [](const std::optional<des::Witness>& w) {
     return w && !w->word.empty() ? fmt::format("{}", fmt::join(w->word, " ")) : std::string("(empty string)");
   };
@@ -96,7 +97,7 @@ des::SynthesisResult synthesize_checked(const des::Automaton& plant, const des::
                      fmt::format("the {} specification blocks: after '{}' no marked state can be reached", who,
                                  word(c.blocking_witness)));
   }
-  des::SynthesisResult r = des::synthesize({{&plant}, {&spec}});
+  des::SynthesisResult r = des::synthesize({plants, {&spec}});
   if (r.empty()) throw InputError(spec.source(), 0, fmt::format("the {} supervisor is empty", who));
   return r;
 }
@@ -109,9 +110,9 @@ void note_closest(Closest& c, double d, double bound, double t, int a, int b) {
 
 void Executive::setup() {
   if (s_.fleet.empty()) throw InputError("", 0, "fleet: no vehicle");
-  leader_syn_ = std::make_unique<des::SynthesisResult>(synthesize_checked(s_.leader_plant, s_.leader_spec, "leader"));
+  leader_syn_ = std::make_unique<des::SynthesisResult>(synthesize_checked({&s_.leader_plant}, s_.leader_spec, "leader"));
   follower_syn_ =
-      std::make_unique<des::SynthesisResult>(synthesize_checked(s_.follower_plant, s_.follower_spec, "follower"));
+      std::make_unique<des::SynthesisResult>(synthesize_checked({&s_.follower_plant}, s_.follower_spec, "follower"));
   try {
     plan_ = guidance::plan_lawnmower(s_.survey);
   } catch (const guidance::PlanningError& e) {
@@ -130,7 +131,7 @@ void Executive::setup() {
     }
     if (v.leader >= 0) {
       auv_[v.leader].followers.push_back(a.index);
-      auv_[v.leader].downstream.push_back({a.index, mission::MessageShadow(s_.follower_spec), {}});
+      auv_[v.leader].downstream.push_back({a.index, mission::MessageShadow(s_.follower_spec), {}, {}});
     }
     a.sup = std::make_unique<mission::Supervisor>(i == 0 ? *leader_syn_ : *follower_syn_, v.name);
     if (i == 0 && leader_modes_.empty()) {
@@ -157,6 +158,18 @@ void Executive::setup() {
     }
     r_.mode_of_state.push_back(modes);
     r_.sup_state_names.push_back(states);
+  }
+  // A follower that leads commands its own followers through the supervisor
+  // of its relay role, synthesized and checked like the others.
+  for (Auv& a : auv_) {
+    if (a.index == 0 || a.downstream.empty()) continue;
+    if (!relay_syn_) {
+      relay_syn_ = std::make_unique<des::SynthesisResult>(
+          synthesize_checked({&s_.follower_plant, &s_.relay_plant}, s_.relay_spec, "relay"));
+    }
+    for (Downstream& d : a.downstream) {
+      d.relay.emplace(mission::Supervisor(*relay_syn_, r_.names[a.index] + " relay"), a.sup->events(), s_.relay_plant);
+    }
   }
   Auv& l = auv_[0];
   const double s0 = plan_.path.project(Vec2(l.x.x, l.x.y), 0, plan_.path.length()).s;

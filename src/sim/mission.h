@@ -67,6 +67,7 @@ struct MissionSetup {
   // Called now and then with the share of `duration` simulated (progress bar).
   std::function<void(double)> progress;
   des::Automaton leader_plant, leader_spec, follower_plant, follower_spec;
+  des::Automaton relay_plant, relay_spec;  // a follower that leads: plant follower_plant || relay_plant
 };
 
 struct EventRecord {

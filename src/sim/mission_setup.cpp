@@ -30,6 +30,8 @@ MissionSetup mission_setup(const scenario::Scenario& s) {
   m.leader_spec = s.supervisors.leader_spec.model;
   m.follower_plant = s.supervisors.follower_plant.model;
   m.follower_spec = s.supervisors.follower_spec.model;
+  m.relay_plant = s.supervisors.relay_plant.model;
+  m.relay_spec = s.supervisors.relay_spec.model;
   // The executive wants the group leader first: order the fleet leader-first
   // along the chains (the scenario guarantees one leader and no cycles).
   std::vector<int> order;

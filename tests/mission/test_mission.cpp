@@ -40,6 +40,8 @@ MissionSetup small_mission() {
   s.leader_spec = des::read_automaton(src("models/des/leader_spec.yaml"));
   s.follower_plant = des::read_automaton(src("models/des/follower_plant.yaml"));
   s.follower_spec = des::read_automaton(src("models/des/follower_spec.yaml"));
+  s.relay_plant = des::read_automaton(src("models/des/relay_plant.yaml"));
+  s.relay_spec = des::read_automaton(src("models/des/relay_spec.yaml"));
   const vehicle::Params p = vehicle::load_params(src("models/vehicles/paper_auv.yaml"));
   // The lawn-mower's first lane starts at x = 0 along the strip centre y = 20.
   vehicle::State l;
