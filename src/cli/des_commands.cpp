@@ -8,6 +8,7 @@
 
 #include "cli/arguments.h"
 #include "cli/commands.h"
+#include "cli/exit_codes.h"
 #include "cli/output.h"
 #include "des/checks.h"
 #include "common/input_error.h"
@@ -272,7 +273,19 @@ void check_command(const SystemOptions& o, bool json) {
   rep.data()["controllable"] = {{"holds", r.controllable}, {"counterexample", witness_json(r.controllability_witness)}};
   rep.data()["lm_closed"] = {{"holds", r.lm_closed}, {"counterexample", witness_json(r.closure_witness)}};
   rep.data()["nonblocking"] = {{"holds", r.nonblocking}, {"counterexample", witness_json(r.blocking_witness)}};
+  const bool holds = r.controllable && r.lm_closed && r.nonblocking;
+  rep.data()["passed"] = holds;
   rep.print();
+  if (!holds) {
+    // A check that does not pass is a result, not an error: exit 3 (cli/exit_codes.h).
+    std::string failed;
+    for (auto [ok, name] : {std::pair{r.controllable, "not controllable"}, std::pair{r.lm_closed, "not Lm(G)-closed"},
+                            std::pair{r.nonblocking, "blocking"}}) {
+      if (!ok) failed += (failed.empty() ? "" : ", ") + std::string(name);
+    }
+    fmt::print(stderr, "shoal: des check: the specification is {}\n", failed);
+    throw CLI::RuntimeError(kExitFailed);
+  }
 }
 
 // ---- des synth -----------------------------------------------------------------

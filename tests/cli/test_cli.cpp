@@ -112,7 +112,10 @@ TEST(Cli, CheckReportsACounterexample) {
                                "transitions: [I a W, W b I]\n");
   const fs::path spec = write("nob.yaml", "states: [0]\ninitial: 0\nmarked: [0]\nevents: {a: controllable, b: uncontrollable}\ntransitions: [0 a 0]\n");
   Outcome r = run("des check --plant " + plant.string() + " --spec " + spec.string());
-  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.code, 3) << r.err;  // a check that fails is a negative result
+  EXPECT_EQ(r.err, "shoal: des check: the specification is not controllable\n");
+  const Outcome ok = run("des check --plant " + model("leader_plant.yaml") + " --spec " + model("leader_spec.yaml"));
+  EXPECT_EQ(ok.code, 0) << ok.err;
   EXPECT_NE(r.out.find("controllable w.r.t. L(G): no -- after 'a' the uncontrollable event 'b' escapes"),
             std::string::npos)
       << r.out;
