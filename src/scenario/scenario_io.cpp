@@ -363,6 +363,17 @@ void parse_fleet(const Ctx& c, const YAML::Node& n, const std::string& path, Sce
       c.fail(seq[i]["leader"], at_index(path, i) + ".leader", fmt::format("unknown vehicle '{}'", v.leader));
     }
     v.leader_index = static_cast<int>(it->second);
+    // Every follower keeps the one slot of the formation block relative to
+    // its own leader: two followers of one leader would share it (0.12 m
+    // apart in the measured runs). Per-follower slots are not in the schema yet.
+    for (std::size_t j = 0; j < i; ++j) {
+      if (s.fleet[j].role == Role::Follower && s.fleet[j].leader == v.leader) {
+        c.fail(seq[i]["leader"], at_index(path, i) + ".leader",
+               fmt::format("'{}' already leads {} ('{}'): every follower takes the formation's one slot behind its "
+                           "leader, so two followers of one leader would share it (make a chain)",
+                           v.leader, at_index(path, j), s.fleet[j].name));
+      }
+    }
   }
   for (std::size_t i = 0; i < s.fleet.size(); ++i) {
     std::size_t j = i;

@@ -216,6 +216,7 @@ TEST(RunBadInput, IsRefusedWithTheKeyAndRangeAndNothingWritten) {
       {"a start inside the rock", {{"start: [0, 20, 0, 1.5]", "start: [150, 28, 0, 1.5]"}}, "", "fleet[0].start: inside obstacles[0]"},
       {"two starts 1 m apart", {{"start: [-6, 30, 0, 1.5]", "start: [0, 21, 0, 1.5]"}}, "", "fleet[1].start: 1.00 m from fleet[0]"},
       {"a start 10^8 m away", {{"start: [-12, 40, 0, 1.5]", "start: [-1e8, 40, 0, 1.5]"}}, "", "fleet[2].start: 100000000 m outside the area's bounding box; at most 10000 m"},
+      {"two followers of one leader (one slot)", {{"    leader: AUV1", "    leader: AUV0"}}, "", "fleet[2].leader: 'AUV0' already leads fleet[1] ('AUV1')"},
       {"a negative min_separation", {{"wait_timeout: 120", "wait_timeout: 120\nmin_separation: -1"}}, "", "min_separation: must be in (0, 1000] m"},
       {"seed -1", {}, "--seed -1", "--seed: expected a whole number in [0, 18446744073709551615], got '-1'"},
       {"seed 2^64", {}, "--seed 18446744073709551616", "--seed: expected a whole number"},
