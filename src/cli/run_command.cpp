@@ -98,6 +98,7 @@ void run_command(const RunOptions& o) {
   const fs::path target = o.out_given ? fs::path(o.out)
                                       : fs::path("out") / fmt::format("{}-seed{}", report::folder_name(s.name), s.seed);
   report::ResultFolder folder(target, o.out_given ? "--out" : "the default result folder", !o.out_given || o.force);
+  folder.staging();  // before the run: a folder that cannot be written fails now, not after hours
 
   sim::MissionSetup setup = sim::mission_setup(s);
   const bool bar = !o.quiet && !o.json && ::isatty(STDERR_FILENO);

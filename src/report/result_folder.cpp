@@ -1,9 +1,11 @@
 #include "report/result_folder.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <stdexcept>
 #include <vector>
 
 #include <fcntl.h>
@@ -60,6 +62,23 @@ bool ResultFolder::is_result_folder(const fs::path& p) {
   return first == kMarkerText;
 }
 
+// The entries of a result folder that shoal did not write: everything but
+// the marker and the files the marker lists (written at commit).
+std::vector<std::string> ResultFolder::foreign_entries(const fs::path& p) {
+  std::vector<std::string> listed{kMarker};
+  std::ifstream in(p / kMarker);
+  std::string line;
+  std::getline(in, line);  // the marker text
+  while (std::getline(in, line)) listed.push_back(line);
+  std::vector<std::string> foreign;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(p, ec)) {
+    const std::string name = e.path().filename().string();
+    if (std::find(listed.begin(), listed.end(), name) == listed.end()) foreign.push_back(name);
+  }
+  return foreign;
+}
+
 ResultFolder::ResultFolder(const fs::path& target, std::string option, bool replace_result)
     : option_(std::move(option)), replace_result_(replace_result) {
   if (target.empty()) throw InputError("", 0, fmt::format("{}: empty path", option_));
@@ -69,9 +88,10 @@ ResultFolder::ResultFolder(const fs::path& target, std::string option, bool repl
 }
 
 ResultFolder::~ResultFolder() {
-  if (committed_ || staging_.empty()) return;
+  if (committed_) return;
   std::error_code ec;
-  fs::remove_all(staging_, ec);
+  if (!staging_.empty()) fs::remove_all(staging_, ec);
+  for (auto it = created_.rbegin(); it != created_.rend(); ++it) fs::remove(*it, ec);  // only if empty
 }
 
 void ResultFolder::check() const {
@@ -80,8 +100,11 @@ void ResultFolder::check() const {
   auto refuse = [&](const std::string& why) { throw InputError("", 0, fmt::format("{}: {} {}", option_, shown, why)); };
   std::error_code ec;
   if (!target_.has_relative_path()) refuse("is the file system's root; shoal writes a result only into a new folder");
+  // The working folder, and the target, as the kernel resolves them
+  // (symbolic links followed): a textual comparison misses a link.
   const fs::path cwd = fs::current_path(ec);
-  if (!ec && is_within(cwd.lexically_normal(), target_)) {
+  const fs::path resolved = fs::weakly_canonical(target_, ec);
+  if (!cwd.empty() && (is_within(cwd.lexically_normal(), target_) || (!ec && is_within(cwd, resolved)))) {
     refuse("is the working folder or contains it; choose a new path (--force replaces only shoal's own result folders)");
   }
   const fs::file_status st = fs::symlink_status(target_, ec);
@@ -99,12 +122,24 @@ void ResultFolder::check() const {
                        kMarker));
   }
   if (!replace_result_) refuse("holds an earlier shoal result; add --force to replace it, or choose a new path");
+  const std::vector<std::string> foreign = foreign_entries(target_);
+  if (!foreign.empty()) {
+    refuse(fmt::format("holds an earlier shoal result and {} file(s) shoal did not write ('{}'{}); shoal will not "
+                       "replace it, even with --force: move them out or choose a new path",
+                       foreign.size(), foreign.front(), foreign.size() > 1 ? ", ..." : ""));
+  }
 }
 
 const fs::path& ResultFolder::staging() {
   if (!staging_.empty()) return staging_;
   std::error_code ec;
   const fs::path parent = target_.parent_path();
+  // The folders created for it, deepest last: removed again (if still empty)
+  // when no result is committed.
+  for (fs::path p = parent; !p.empty() && !fs::exists(fs::symlink_status(p, ec)); p = p.parent_path()) {
+    created_.insert(created_.begin(), p);
+    if (p == p.parent_path()) break;
+  }
   fs::create_directories(parent, ec);
   if (ec) throw InputError("", 0, fmt::format("{}: cannot create the folder '{}': {}", option_, parent.string(), ec.message()));
   std::string templ = (parent / fmt::format(".{}.shoal-tmp-XXXXXX", target_.filename().string())).string();
@@ -120,6 +155,9 @@ const fs::path& ResultFolder::staging() {
   const mode_t mask = ::umask(0);
   ::umask(mask);
   fs::permissions(staging_, static_cast<fs::perms>(0777 & ~mask), ec);
+  // A folder being replaced keeps its own permissions (a private folder stays private).
+  const fs::file_status old = fs::status(target_, ec);
+  if (!ec && fs::is_directory(old)) fs::permissions(staging_, old.permissions(), ec);
   std::ofstream marker(staging_ / kMarker);
   marker << kMarkerText << "\n";
   if (!marker) throw InputError("", 0, fmt::format("{}: cannot write in '{}'", option_, staging_.string()));
@@ -130,15 +168,31 @@ void ResultFolder::commit() {
   staging();
   check();  // again: the target may have changed while the run took place
   std::error_code ec;
+  {
+    // The marker lists what shoal wrote: a later replacement removes only that.
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(staging_, ec)) {
+      if (e.path().filename() != kMarker) names.push_back(e.path().filename().string());
+    }
+    std::sort(names.begin(), names.end());
+    std::ofstream marker(staging_ / kMarker, std::ios::trunc);
+    marker << kMarkerText << "\n";
+    for (const auto& n : names) marker << n << "\n";
+    if (!marker) throw InputError("", 0, fmt::format("{}: cannot write in '{}'", option_, staging_.string()));
+  }
+  // A failure from here on is not bad input: the finished result is kept in
+  // the staging folder, and the message says where.
+  const auto failed = [&](const std::string& why) {
+    committed_ = true;  // keep the staging folder
+    throw std::runtime_error(fmt::format("cannot move the result into '{}': {}; the result is kept in '{}'",
+                                         target_.string(), why, staging_.string()));
+  };
   const bool exists = fs::exists(fs::symlink_status(target_, ec));
   if (!exists) {
     if (rename2(staging_, target_, RENAME_NOREPLACE) != 0) {
-      if (errno != EINVAL && errno != ENOSYS) {
-        throw InputError("", 0, fmt::format("{}: cannot move the result into '{}': {}", option_, target_.string(),
-                                            std::strerror(errno)));
-      }
+      if (errno != EINVAL && errno != ENOSYS) failed(std::strerror(errno));
       fs::rename(staging_, target_, ec);  // no renameat2 here: rename, which fails on a non-empty folder
-      if (ec) throw InputError("", 0, fmt::format("{}: cannot move the result into '{}': {}", option_, target_.string(), ec.message()));
+      if (ec) failed(ec.message());
     }
   } else if (rename2(staging_, target_, RENAME_EXCHANGE) == 0) {
     // The old result (or empty folder) is now at the staging path.
@@ -146,14 +200,21 @@ void ResultFolder::commit() {
     // No atomic exchange: move the old one aside, the new one in.
     const fs::path aside = fs::path(staging_.string() + "-old");
     fs::rename(target_, aside, ec);
-    if (!ec) fs::rename(staging_, target_, ec);
-    if (ec) throw InputError("", 0, fmt::format("{}: cannot move the result into '{}': {}", option_, target_.string(), ec.message()));
+    if (ec) failed(ec.message());
+    fs::rename(staging_, target_, ec);
+    if (ec) {
+      std::error_code back;
+      fs::rename(aside, target_, back);  // the old result back in place
+      failed(ec.message());
+    }
     staging_ = aside;
   }
   committed_ = true;
   // What is at the staging path now is the replaced folder: shoal's own result
   // or an empty folder (check() said so); anything else is left alone.
-  if (is_result_folder(staging_) || empty_folder(staging_)) fs::remove_all(staging_, ec);
+  if (empty_folder(staging_) || (is_result_folder(staging_) && foreign_entries(staging_).empty())) {
+    fs::remove_all(staging_, ec);
+  }
 }
 
 std::string folder_name(std::string_view name) {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace shoal::report {
 
@@ -30,18 +31,23 @@ class ResultFolder {
   // The folder to write into: the temporary sibling, created (with the
   // marker) on the first call.
   const std::filesystem::path& staging();
-  // Checks the target again and moves the staging folder into place (an
-  // atomic exchange where the file system allows it).
+  // Checks the target again, lists the files written in the marker, and
+  // moves the staging folder into place (an atomic exchange where the file
+  // system allows it). If the move fails, std::runtime_error (exit 1) names
+  // the staging folder, which is kept with the finished result.
   void commit();
 
   const std::filesystem::path& target() const { return target_; }
   static bool is_result_folder(const std::filesystem::path& p);
+  // Entries of a result folder other than the marker and the files it lists.
+  static std::vector<std::string> foreign_entries(const std::filesystem::path& p);
 
  private:
   void check() const;
 
   std::filesystem::path target_, staging_;
   std::string given_;  // as the user wrote it, for messages
+  std::vector<std::filesystem::path> created_;  // parent folders staging() created, outermost first
   std::string option_;
   bool replace_result_;
   bool committed_ = false;

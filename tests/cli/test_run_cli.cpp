@@ -122,10 +122,20 @@ TEST(RunOut, ForceReplacesAnEarlierResultWholeAndTheDefaultPathIsShoals) {
   EXPECT_EQ(again.code, 2);
   EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
   EXPECT_EQ(nlohmann::json::parse(read(cwd / "res" / "summary.json"))["seed"], 1);
+  // A file the user added to the result folder: not even --force replaces it.
+  Outcome blocked = run_in(cwd, "run --quiet short.yaml --out res --seed 2 --force");
+  EXPECT_EQ(blocked.code, 2);
+  EXPECT_NE(blocked.err.find("'stray.txt'"), std::string::npos) << blocked.err;
+  EXPECT_TRUE(fs::exists(cwd / "res" / "stray.txt"));
+  fs::remove(cwd / "res" / "stray.txt");
   Outcome forced = run_in(cwd, "run --quiet short.yaml --out res --seed 2 --force");
   EXPECT_EQ(forced.code, 3) << forced.err;
   EXPECT_EQ(nlohmann::json::parse(read(cwd / "res" / "summary.json"))["seed"], 2);
-  EXPECT_FALSE(fs::exists(cwd / "res" / "stray.txt"));  // replaced, not merged
+  // The marker lists what shoal wrote.
+  const std::string marker = read(cwd / "res" / ".shoal-result");
+  for (const char* f : {"summary.json", "events.csv", "trajectories.csv", "figure.png"}) {
+    EXPECT_NE(marker.find(std::string("\n") + f + "\n"), std::string::npos) << marker;
+  }
   // The default path under out/ is replaced by a later run of the same name and seed.
   EXPECT_EQ(run_in(cwd, "run --quiet short.yaml").code, 3);
   EXPECT_EQ(run_in(cwd, "run --quiet short.yaml").code, 3);

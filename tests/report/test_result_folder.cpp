@@ -164,3 +164,42 @@ TEST(ResultFolder, FolderNamesStayOneFolderDeep) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ResultFolder, AFileTheUserAddedToAResultIsNeverDeleted) {
+  const fs::path root = fresh("added");
+  {
+    ResultFolder f(root / "res", "--out", false);
+    put(f.staging() / "a.txt", "A");
+    f.commit();
+  }
+  put(root / "res" / "notes.ipynb", "the user's");
+  const std::string why = refusal([&] { ResultFolder f(root / "res", "--out", true); });
+  EXPECT_NE(why.find("'notes.ipynb'"), std::string::npos) << why;
+  EXPECT_EQ(read(root / "res" / "notes.ipynb"), "the user's");
+  EXPECT_EQ(ResultFolder::foreign_entries(root / "res"), std::vector<std::string>{"notes.ipynb"});
+}
+
+TEST(ResultFolder, AReplacedFolderKeepsItsPermissions) {
+  const fs::path root = fresh("perms");
+  fs::create_directories(root / "private");
+  fs::permissions(root / "private", fs::perms::owner_all);
+  {
+    ResultFolder f(root / "private", "--out", false);
+    put(f.staging() / "a.txt", "A");
+    f.commit();
+  }
+  EXPECT_EQ(fs::status(root / "private").permissions() & fs::perms::all, fs::perms::owner_all);
+}
+
+TEST(ResultFolder, FoldersCreatedForAResultThatNeverCameAreRemoved) {
+  const fs::path root = fresh("parents");
+  {
+    ResultFolder f(root / "a" / "b" / "res", "--out", false);
+    put(f.staging() / "x.txt", "x");
+  }
+  EXPECT_FALSE(fs::exists(root / "a"));
+}
+
+}  // namespace
