@@ -19,6 +19,7 @@
 #include "report/result_folder.h"
 #include "scenario/scenario_io.h"
 #include "sim/mission.h"
+#include "sim/mission_coverage.h"
 #include "sim/mission_output.h"
 #include "sim/mission_setup.h"
 
@@ -48,8 +49,9 @@ report::FigureInput figure_input(const scenario::Scenario& s, const sim::Mission
     if (smp.period % 5 == 0) f.tracks[smp.vehicle].points.push_back({smp.x.x, smp.x.y});
     last = std::max(last, smp.period);
   }
-  // Five instants spread over the mission, as in the paper's Fig. 5.
-  for (int i = 0; i < 5; ++i) {
+  // Five instants spread over the mission, as in the paper's Fig. 5 (none
+  // when no period ran: there is nothing to show).
+  for (int i = 0; i < 5 && !r.samples.empty(); ++i) {
     const std::uint32_t k = static_cast<std::uint32_t>(std::lround((i + 0.5) / 5.0 * last));
     report::FigureInput::Snapshot snap;
     snap.t = k * r.h;
@@ -111,17 +113,15 @@ void run_command(const RunOptions& o) {
   const sim::MissionResult r = sim::run_mission(setup);
   if (bar) fmt::print(stderr, "\r{}\r", std::string(60, ' '));
 
-  std::vector<report::Point> area;
-  for (const auto& p : s.area.polygon) area.push_back({p.x(), p.y()});
   const report::FigureInput fig = figure_input(s, r);
-  const double covered =
-      report::covered_share(area, fig.circles, fig.polygons, fig.tracks, s.sensors.swath_width, 1.0);
+  const double covered = sim::mission_coverage(s, r);
 
-  const std::vector<sim::Failure> failures = sim::mission_failures(r, s.min_separation);
+  const std::vector<sim::Failure> failures = sim::mission_failures(r, s.min_separation, covered, s.min_coverage);
   const fs::path out = folder.target();
   nlohmann::ordered_json extra = {{"scenario", s.name},
                                   {"seed", s.seed},
                                   {"min_separation_bound_m", s.min_separation},
+                                  {"min_coverage_bound", s.min_coverage},
                                   {"covered_share", covered},
                                   {"swath_width_m", s.sensors.swath_width},
                                   {"files", {"trajectories.csv", "events.csv", "scenario.yaml", "summary.json",

@@ -69,7 +69,18 @@ std::vector<std::string> ResultFolder::foreign_entries(const fs::path& p) {
   std::ifstream in(p / kMarker);
   std::string line;
   std::getline(in, line);  // the marker text
-  while (std::getline(in, line)) listed.push_back(line);
+  bool any = false;
+  while (std::getline(in, line)) {
+    listed.push_back(line);
+    any = true;
+  }
+  // A marker of the first builds (2026-12-20) lists nothing: the six files
+  // every `shoal run` wrote then.
+  if (!any) {
+    for (const char* f : {"trajectories.csv", "events.csv", "scenario.yaml", "summary.json", "figure.svg", "figure.png"}) {
+      listed.push_back(f);
+    }
+  }
   std::vector<std::string> foreign;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(p, ec)) {

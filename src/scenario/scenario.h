@@ -128,6 +128,7 @@ struct Scenario {
   double detour_clearance = 5;   // m, > 0: a detour keeps at least this far from the obstacle
   double wait_timeout = 120;     // s, > 0: time in W (waiting for a lost partner) before timeout
   double min_separation = 3;     // m, > 0: two vehicles closer than this break a safety bound (optional key)
+  double min_coverage = 0.95;    // share in [0, 1] of the area outside obstacles the tracks must cover (optional key)
 };
 
 // The reader's limits (docs/scenario.md, "Limits"). Beyond them a value is a
@@ -141,6 +142,8 @@ inline constexpr double kMaxDistance = 1000;     // m: slot distance, sonar rang
 inline constexpr double kMaxLinkRange = 100000;  // m
 inline constexpr double kMaxNoiseScale = 100;    // navigation_noise_scale
 inline constexpr double kMaxStartOffset = 10000; // m: a start's distance outside the area's bounding box
+inline constexpr int kMaxFleet = 64;             // vehicles
+inline constexpr double kMaxSamples = 1e7;       // periods x vehicles recorded (about 0.7 GB, a 1.1 GB trajectories.csv)
 
 // Degrees <-> radians, the one conversion used by the reader and the writer.
 inline double deg_to_rad(double deg) { return deg * (M_PI / 180.0); }

@@ -625,7 +625,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   const Map top(c, root, "",
                 {"name", "seed", "duration", "control_period", "integrator_substep", "area", "obstacles", "current",
                  "formation", "fleet", "gains", "sensors", "link", "supervisors", "detour_clearance", "wait_timeout"},
-                {"link_outages", "min_separation"});
+                {"link_outages", "min_separation", "min_coverage"});
   Scenario s;
   s.source = source;
   s.name = string_value(c, top["name"], "name");
@@ -668,10 +668,21 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
                          s.slot.bearing));
     }
   }
+  if (top.has("min_coverage")) s.min_coverage = within(c, top["min_coverage"], "min_coverage", 0, 1, "");
   if (top.has("min_separation")) {
     s.min_separation = within(c, top["min_separation"], "min_separation", 0, kMaxDistance, "m", true);
   }
   parse_fleet(c, top["fleet"], "fleet", s);
+  if (s.fleet.size() > static_cast<std::size_t>(kMaxFleet)) {
+    c.fail(top["fleet"], "fleet", fmt::format("{} vehicles; at most {}", s.fleet.size(), kMaxFleet));
+  }
+  if (s.duration / s.control_period * double(s.fleet.size()) > kMaxSamples) {
+    c.fail(top["duration"], "duration",
+           fmt::format("{:g} s of {:g} s periods for {} vehicles records {:.3g} samples; at most {:g} (a duration of at "
+                       "most {:.0f} s)",
+                       s.duration, s.control_period, s.fleet.size(), s.duration / s.control_period * double(s.fleet.size()),
+                       kMaxSamples, kMaxSamples * s.control_period / double(s.fleet.size())));
+  }
   check_starts(c, top["fleet"], "fleet", s);
   {
     const Resolved r = referenced(c, top["gains"], "gains", &s.gains_file);
@@ -852,6 +863,7 @@ std::string write_scenario(const Scenario& s) {
   line("detour_clearance: " + num(s.detour_clearance) + "  # m");
   line("wait_timeout: " + num(s.wait_timeout) + "  # s");
   line("min_separation: " + num(s.min_separation) + "  # m");
+  line("min_coverage: " + num(s.min_coverage) + "  # share of the area outside obstacles");
   return o;
 }
 
@@ -991,6 +1003,7 @@ std::vector<std::string> differences(const Scenario& a, const Scenario& b) {
   cmp("detour_clearance", a.detour_clearance, b.detour_clearance);
   cmp("wait_timeout", a.wait_timeout, b.wait_timeout);
   cmp("min_separation", a.min_separation, b.min_separation);
+  cmp("min_coverage", a.min_coverage, b.min_coverage);
   return d;
 }
 

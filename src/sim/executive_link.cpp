@@ -50,6 +50,10 @@ void Executive::send(Auv& from, Downstream& to, mission::MessageShadow::Event ev
     r_.events.push_back({t, from.index, "-", from.sup->state_name(), from.sup->state_name(), {},
                          fmt::format("outbox to {} full: {} not sent", r_.names[to.follower],
                                      mission::MessageShadow::kNames[event])});
+    if (r_.commands_dropped++ == 0) {
+      r_.first_drop_time = t;
+      r_.first_drop_vehicle = from.index;
+    }
     return;
   }
   to.shadow.apply(event);

@@ -175,7 +175,11 @@ void Executive::world_events(Auv& a, double t) {
           a.passed[*o] = 1;
           return;
         }
-        fire(a, a.ev->OD, t, fmt::format("obstacle {} within {:.0f} m of the path ahead", *o, s_.detour_clearance));
+        // A refused OD (a plant without it in this mode) is one refusal per
+        // encounter, not one per period.
+        if (!fire(a, a.ev->OD, t, fmt::format("obstacle {} within {:.0f} m of the path ahead", *o, s_.detour_clearance))) {
+          a.passed[*o] = 1;
+        }
         return;
       }
     }
@@ -229,7 +233,11 @@ void Executive::world_events(Auv& a, double t) {
                                                                 s_.slot_distance);
         a.detour_law = std::make_unique<control::PathFollower>(a.integrator->params(), s_.gains, &a.detour->path, 0.0);
         a.detour_law->set_forward_only(true);
-        fire(a, a.ev->OD, t, fmt::format("obstacle {} ahead; own detour {:.0f} m, clearance {:.1f} m", *o, a.detour->path.length(), a.detour->min_clearance));
+        if (!fire(a, a.ev->OD, t,
+                  fmt::format("obstacle {} ahead; own detour {:.0f} m, clearance {:.1f} m", *o, a.detour->path.length(),
+                              a.detour->min_clearance))) {
+          a.passed[*o] = 1;  // refused: one refusal per encounter
+        }
         return;
       }
     }

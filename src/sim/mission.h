@@ -128,6 +128,9 @@ struct MissionResult {
   int violations = 0;
   double first_violation_time = -1;  // s, -1: none
   int first_violation_vehicle = -1;
+  int commands_dropped = 0;          // commands a full outbox could not take (never sent)
+  double first_drop_time = -1;
+  int first_drop_vehicle = -1;
   bool leader_string_in_spec = false;
   std::vector<std::string> leader_string;
   std::vector<double> leader_string_times;  // s, one per event of leader_string
@@ -138,6 +141,7 @@ struct MissionResult {
     std::string state;
     bool marked = false;
     int events_to_marked = -1;  // -1: no marked state reachable
+    bool surfaced = false;      // ended in S: out of the mission (a follower that timed out)
   };
   std::vector<FinalState> final_states;  // per vehicle
   std::vector<guidance::Vec2> planned_path;  // the lawn-mower, sampled every 2 m

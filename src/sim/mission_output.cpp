@@ -49,11 +49,28 @@ std::string events_csv(const MissionResult& r) {
   return out;
 }
 
-std::vector<Failure> mission_failures(const MissionResult& r, double min_separation) {
+std::vector<Failure> mission_failures(const MissionResult& r, double min_separation, std::optional<double> covered,
+                                      double min_coverage) {
   std::vector<Failure> out;
   if (r.outcome_kind != Outcome::AreaCovered) {
     out.push_back({"goal_not_reached", r.mission_time, {r.names.empty() ? std::string() : r.names[0]}, std::nullopt,
                    fmt::format("the area was not covered: {}", r.outcome)});
+  }
+  if (covered && *covered < min_coverage) {
+    out.push_back({"coverage", r.mission_time, {}, *covered,
+                   fmt::format("the tracks covered {:.1f} % of the area outside obstacles, below min_coverage = {:g} %",
+                               100 * *covered, 100 * min_coverage)});
+  }
+  for (std::size_t i = 1; i < r.final_states.size(); ++i) {
+    if (!r.final_states[i].surfaced) continue;
+    out.push_back({"vehicle_lost", std::nullopt, {r.names[i]}, std::nullopt,
+                   fmt::format("{} surfaced and left the mission (state {})", r.names[i], r.final_states[i].state)});
+  }
+  if (r.commands_dropped > 0) {
+    const std::string who = r.first_drop_vehicle >= 0 ? r.names[r.first_drop_vehicle] : std::string();
+    out.push_back({"command_not_sent", r.first_drop_time, {who}, double(r.commands_dropped),
+                   fmt::format("{} command(s) never sent (a full outbox), first {}'s at t = {:.1f} s",
+                               r.commands_dropped, who, r.first_drop_time)});
   }
   if (r.separation.measured() && r.separation.first_breach >= 0) {
     const Closest& c = r.separation;

@@ -29,7 +29,12 @@ struct Failure {
 // clearance to every obstacle (>= 0), every event the executive tried
 // accepted by its supervisor, and the leader's string inside L(H).
 // Empty: the mission achieved its goal with every bound held.
-std::vector<Failure> mission_failures(const MissionResult& r, double min_separation);
+// With `covered` (the share of the area outside obstacles the tracks
+// covered, report/coverage.h), a share below `min_coverage` is a failure too;
+// a follower that surfaced (left the mission) is one, and so is a command a
+// full outbox could not take.
+std::vector<Failure> mission_failures(const MissionResult& r, double min_separation,
+                                      std::optional<double> covered = std::nullopt, double min_coverage = 0);
 
 std::string trajectories_csv(const MissionResult& r);
 std::string events_csv(const MissionResult& r);

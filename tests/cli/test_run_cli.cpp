@@ -156,8 +156,10 @@ TEST(RunExit, AFailedMissionExitsThreeWithItsResultsAndOneLine) {
   }
   const auto j = nlohmann::json::parse(read(cwd / "res" / "summary.json"));
   EXPECT_FALSE(j["goal_met"].get<bool>());
-  ASSERT_EQ(j["failures"].size(), 1u);
+  ASSERT_EQ(j["failures"].size(), 2u);  // the goal, and with it the coverage (5 % of 95 %)
   EXPECT_EQ(j["failures"][0]["kind"], "goal_not_reached");
+  EXPECT_EQ(j["failures"][1]["kind"], "coverage");
+  EXPECT_LT(j["failures"][1]["value"].get<double>(), 0.1);
   EXPECT_NEAR(j["failures"][0]["time"].get<double>(), j["mission_time_s"].get<double>(), 1e-9);
   EXPECT_EQ(j["failures"][0]["vehicles"], nlohmann::json::array({"AUV0"}));
   EXPECT_TRUE(j["failures"][0]["value"].is_null());

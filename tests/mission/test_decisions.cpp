@@ -11,6 +11,7 @@
 #include "common/input_error.h"
 #include "mission/reliable.h"
 #include "scenario/scenario_io.h"
+#include "sim/mission_coverage.h"
 #include "sim/mission_output.h"
 #include "sim/mission_setup.h"
 
@@ -63,15 +64,29 @@ bool fired(const MissionResult& r, int vehicle, const std::string& event) {
   return false;
 }
 
-TEST(SupervisorDecides, EverySpecificationVariantCoversTheAreaWithEveryBoundHeld) {
+TEST(SupervisorDecides, EverySpecificationVariantFliesTheLanesWithEveryBoundHeld) {
   for (const Variant& v : variants()) {
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       SCOPED_TRACE(std::string(v.name) + ", seed " + std::to_string(seed));
       scenario::Scenario s = with_leader_spec(v);
       s.seed = seed;
       const MissionResult r = run_mission(mission_setup(s));
-      const auto failures = mission_failures(r, s.min_separation);
-      for (const auto& f : failures) ADD_FAILURE() << f.kind << ": " << f.reason;
+      const double covered = mission_coverage(s, r);
+      const auto failures = mission_failures(r, s.min_separation, covered, s.min_coverage);
+      // Always one side: on every other lane the followers lie over the strip
+      // already surveyed, so the tracks cover about 88 % (below the 95 % the
+      // scenario asks): the specification's choice, reported as a failure.
+      const bool one_side = std::string(v.name).rfind("always", 0) == 0;
+      for (const auto& f : failures) {
+        if (one_side && f.kind == "coverage") {
+          EXPECT_GT(covered, 0.85);
+          continue;
+        }
+        ADD_FAILURE() << f.kind << ": " << f.reason;
+      }
+      if (one_side) {
+        EXPECT_LT(covered, 0.95);
+      }
       EXPECT_EQ(r.outcome_kind, Outcome::AreaCovered) << r.outcome;
       EXPECT_EQ(r.violations, 0);
     }
@@ -199,7 +214,9 @@ TEST(ReliableLink, TwentyPercentLossAndTwoSecondsDelayStillCoverTheArea) {
     s.link.loss_rate = 0.2;
     s.link.delay = 2.0;
     const MissionResult r = run_mission(mission_setup(s));
-    for (const auto& f : mission_failures(r, s.min_separation)) ADD_FAILURE() << f.kind << ": " << f.reason;
+    for (const auto& f : mission_failures(r, s.min_separation, mission_coverage(s, r), s.min_coverage)) {
+      ADD_FAILURE() << f.kind << ": " << f.reason;
+    }
     int lost = 0, resent = 0, acks = 0, duplicates = 0;
     for (const auto& e : r.events) {
       lost += e.note.find("lost on the link") != std::string::npos;

@@ -93,6 +93,27 @@ TEST(MissionVerdict, EachBrokenBoundIsOneFailureWithItsFigures) {
   }
 }
 
+TEST(MissionVerdict, CoverageALostVehicleAndADroppedCommandAreFailures) {
+  MissionResult r = clean_result();
+  r.final_states = {{"PFL|PFL", false, 1, false}, {"S|LOST", true, 0, true}, {"KLF|KF", false, 1, false}};
+  r.commands_dropped = 2;
+  r.first_drop_time = 7.0;
+  r.first_drop_vehicle = 0;
+  const auto f = mission_failures(r, 3.0, 0.871, 0.95);
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_EQ(f[0].kind, "coverage");
+  EXPECT_EQ(f[0].value, 0.871);
+  EXPECT_EQ(f[1].kind, "vehicle_lost");
+  EXPECT_EQ(f[1].vehicles, std::vector<std::string>{"AUV1"});
+  EXPECT_EQ(f[2].kind, "command_not_sent");
+  EXPECT_EQ(f[2].value, 2.0);
+  // Coverage at the bound, or not given, is no failure.
+  r.final_states[1].surfaced = false;
+  r.commands_dropped = 0;
+  EXPECT_TRUE(mission_failures(r, 3.0, 0.95, 0.95).empty());
+  EXPECT_TRUE(mission_failures(r, 3.0).empty());
+}
+
 TEST(MissionVerdict, NoValueIsNullNotAPlaceholder) {
   MissionResult r = clean_result();
   r.names = {"AUV0"};

@@ -18,6 +18,7 @@
 #include "guidance/lawnmower.h"
 #include "report/coverage.h"
 #include "scenario/scenario_io.h"
+#include "sim/mission_coverage.h"
 #include "sim/mission_setup.h"
 #include "sim/string_in_language.h"
 #include "support/sampled_coverage.h"
@@ -259,12 +260,8 @@ CoverageInput coverage_input(const scenario::Scenario& s, const MissionResult& r
   return in;
 }
 
-// Coverage as `shoal run` computes it: every vehicle's track, every sample,
-// rasterized with the scenario's swath on 1 m cells.
-double coverage(const scenario::Scenario& s, const MissionResult& r) {
-  const CoverageInput in = coverage_input(s, r);
-  return report::covered_share(in.area, in.circles, in.polygons, in.tracks, s.sensors.swath_width, 1.0);
-}
+// Coverage as `shoal run` computes it (sim/mission_coverage.h).
+double coverage(const scenario::Scenario& s, const MissionResult& r) { return mission_coverage(s, r); }
 
 bool in_order(const MissionResult& r, int vehicle, const std::vector<std::vector<std::string>>& steps) {
   std::size_t next = 0;
