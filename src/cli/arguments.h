@@ -29,7 +29,7 @@ struct Range {
 };
 
 // The limits shared by the commands (README, "Vehicles, paths and controllers"):
-inline constexpr double kMaxDuration = 86400;    // s: one day of simulated time
+using scenario::kMaxDuration;  // s: one day of simulated time, the scenario reader's limit
 inline constexpr double kMaxCoordinate = 1e7;    // m: |x|, |y| of a point or a start state
 inline constexpr double kMaxPathLength = 100e3;  // m: a lane, a spline or a planned lawn-mower path
 

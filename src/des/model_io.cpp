@@ -1,5 +1,9 @@
 #include "des/model_io.h"
 
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -92,17 +96,36 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   if (fs::exists(st) && !fs::is_regular_file(st)) {
     throw InputError(path, 0, "exists and is not a regular file (a folder, device or link); not replaced");
   }
-  const fs::path tmp = target.parent_path() / (".tmp." + target.filename().string() + ".shoal");
+  // A fresh temporary file beside the target (mkstemp: created exclusively,
+  // so neither a link planted there nor a concurrent run is written through).
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  std::string templ = (dir / (".tmp." + target.filename().string() + ".XXXXXX")).string();
+  const int fd = ::mkstemp(templ.data());
+  if (fd < 0) throw InputError(path, 0, "cannot write output file");
+  const fs::path tmp(templ);
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, 0, "cannot write output file");
-    out << content;
-    out.flush();
-    if (!out) {
+    const char* p = content.data();
+    std::size_t left = content.size();
+    bool ok = true;
+    while (ok && left > 0) {
+      const ssize_t n = ::write(fd, p, left);
+      ok = n > 0;
+      if (ok) {
+        p += n;
+        left -= static_cast<std::size_t>(n);
+      }
+    }
+    ok = (::close(fd) == 0) && ok;
+    if (!ok) {
       std::error_code ec;
       fs::remove(tmp, ec);
       throw InputError(path, 0, "cannot write output file");
     }
+    // mkstemp's 0600, as a new file would have been created.
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    std::error_code pec;
+    fs::permissions(tmp, static_cast<fs::perms>(0666 & ~mask), pec);
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);

@@ -26,7 +26,9 @@ bool Executive::fire(Auv& a, des::EventId event, double t, const std::string& no
     if (!d.relay) continue;
     const mission::FireResult rf = d.relay->own(event);
     if (rf == mission::FireResult::Fired) continue;
-    rec.note += fmt::format("; REFUSED by the relay supervisor for {} ({})", r_.names[d.follower], mission::to_string(rf));
+    rec.note += fmt::format("; REFUSED by the relay supervisor for {} ({}): it commands that follower no more",
+                            r_.names[d.follower], mission::to_string(rf));
+    d.relay.reset();  // out of step with the vehicle: its later choices would rest on a stale state
     if (r_.violations++ == 0) {
       r_.first_violation_time = t;
       r_.first_violation_vehicle = a.index;

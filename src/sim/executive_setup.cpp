@@ -265,6 +265,3 @@ namespace shoal::sim {
 MissionResult run_mission(const MissionSetup& setup) { return detail::Executive(setup).run(); }
 
 }  // namespace shoal::sim
-
-namespace shoal::sim::detail {
-}  // namespace shoal::sim::detail
