@@ -23,6 +23,8 @@
 namespace shoal::des {
 namespace {
 
+using test::relabel;
+
 using Word = std::vector<std::string>;
 
 const std::set<std::string> kShared = {"MFL", "MFR", "ML", "MR"};
@@ -71,28 +73,6 @@ std::string spec_part(const Automaton& s, StateId x) {
   return n.substr(n.find('|') + 1);
 }
 
-// A copy of `a` with events renamed (names not in the map kept) and the
-// events in `drop` removed with their transitions.
-Automaton relabel(const Automaton& a, const std::map<std::string, std::string>& rename,
-                  const std::set<std::string>& drop = {}) {
-  AutomatonBuilder b(a.name(), "relabel(" + a.name() + ")");
-  std::vector<EventId> to(a.num_events(), kNoEvent);
-  for (EventId e = 0; e < a.num_events(); ++e) {
-    const std::string& n = a.events().name(e);
-    if (drop.count(n)) continue;
-    auto it = rename.find(n);
-    to[e] = b.add_event(it == rename.end() ? n : it->second, a.events().controllable(e), 0);
-  }
-  for (StateId s = 0; s < a.num_states(); ++s) {
-    b.add_state(a.state_name(s), 0);
-    if (a.marked(s)) b.set_marked(s);
-  }
-  b.set_initial(a.initial(), 0);
-  for (const Transition& t : a.transitions()) {
-    if (to[t.event] != kNoEvent) b.add_transition(t.source, to[t.event], t.target, 0);
-  }
-  return b.build();
-}
 
 // The follower's own events carry the same names as the leader's (OD, FSD,
 // BR, timeout) but are different events of a different vehicle: rename them
