@@ -139,6 +139,7 @@ add_custom_command(
 add_library(shoal_scenario
   scenario/scenario.cpp
   scenario/scenario_io.cpp
+  scenario/family.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/scenario/builtin_files.cpp
 )
 target_include_directories(shoal_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
