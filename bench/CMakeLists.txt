@@ -15,3 +15,9 @@ target_compile_definitions(shoal_follow_bench PRIVATE SHOAL_SOURCE_DIR="${PROJEC
 # shoal_mission_bench: the executive's simulated seconds per wall second, 3 to 100 AUVs.
 add_executable(shoal_mission_bench mission_bench.cpp)
 target_link_libraries(shoal_mission_bench PRIVATE shoal_sim)
+
+# shoal_family_bench: the mission on N seeds of the scenario family (issue 15,
+# point 7): the share that covers the area with every bound held, with a 95 %
+# Wilson interval, the failure kinds, a reproducing command per failing seed.
+add_executable(shoal_family_bench family_bench.cpp)
+target_link_libraries(shoal_family_bench PRIVATE shoal_sim CLI11::CLI11 fmt::fmt)
