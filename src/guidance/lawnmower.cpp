@@ -11,6 +11,10 @@
 
 namespace shoal::guidance {
 
+std::size_t lane_count(double width, double spacing) {
+  return static_cast<std::size_t>(std::max(1.0, std::ceil((width - kLaneWidthTolerance) / spacing)));
+}
+
 namespace {
 
 // Sample spacing of the sketch before the spline fit. On turns the spline's
@@ -143,7 +147,7 @@ Lawnmower plan_lawnmower(const LawnmowerSpec& spec) {
     b_max = std::max(b_max, p.dot(e));
   }
   const double width = b_max - b_min;
-  const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(width / w - 1e-9)));
+  const std::size_t n = lane_count(width, w);
   const double c0 = b_min + (width - static_cast<double>(n - 1) * w) / 2;
 
   // Along-track extent of each strip's share of the polygon: the lane must

@@ -15,6 +15,15 @@ namespace shoal::guidance {
 // corresponding corner of the polygon's lane-aligned bounding box. For a lane
 // axis phi the four start corners are heading in {phi, phi + pi} x
 // first_turn in {Left, Right}.
+// How many lanes of `spacing` cover a strip `width` wide: the width is
+// rounded down by kLaneWidthTolerance first, so that an area whose width is
+// a whole number of spacings up to coordinates rounded in a file (a rotated
+// rectangle written to the millimetre, an area 1 cm too tall) does not get
+// one more lane. The outer swaths then reach the border to within half the
+// tolerance.
+inline constexpr double kLaneWidthTolerance = 0.05;  // m
+std::size_t lane_count(double width, double spacing);
+
 struct LawnmowerSpec {
   std::vector<Vec2> polygon;  // survey area, convex, either orientation, m
   double heading = 0;         // rad, any angle

@@ -14,6 +14,7 @@
 #include "des/formats.h"
 #include "common/input_error.h"
 #include "des/model_io.h"
+#include "guidance/lawnmower.h"
 #include "scenario/builtin.h"
 #include "vehicle/params_io.h"
 
@@ -416,7 +417,10 @@ void check_lane_count(const Ctx& c, const YAML::Node& n, const std::string& path
     lo = std::min(lo, p.dot(across));
     hi = std::max(hi, p.dot(across));
   }
-  const double lanes = std::max(1.0, std::ceil((hi - lo) / a.lane_spacing - 1e-9));
+  // The planner's own count (guidance/lawnmower.h), in floating point so that
+  // an absurd spacing cannot overflow it.
+  const double raw = std::ceil((hi - lo - guidance::kLaneWidthTolerance) / a.lane_spacing);
+  const double lanes = raw > kMaxLanes ? raw : double(guidance::lane_count(hi - lo, a.lane_spacing));
   if (lanes > kMaxLanes) {
     c.fail(n, path, fmt::format("{:g} m makes {:.0f} lanes across the area's {:g} m; at most {} (a spacing of at least "
                                 "{:g} m)",

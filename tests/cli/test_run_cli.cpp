@@ -222,7 +222,7 @@ TEST(RunBadInput, IsRefusedWithTheKeyAndRangeAndNothingWritten) {
       {"start heading of 10^9 degrees", {{"start: [0, 20, 0, 1.5]", "start: [0, 20, 1e9, 1.5]"}}, "", "fleet[0].start[2]: heading must be in [-360, 360]"},
       {"obstacle outside the area", {{"center: [150, 28]", "center: [150, 628]"}}, "", "obstacles[0]: lies entirely outside the area"},
       {"duration 1e300", {{"duration: 3000", "duration: 1e300"}}, "", "duration: must be in (0, 86400] s"},
-      {"lane spacing 0.001", {{"lane_spacing: 40", "lane_spacing: 0.001"}}, "", "area.lane_spacing: 0.001 m makes 240000 lanes"},
+      {"lane spacing 0.001", {{"lane_spacing: 40", "lane_spacing: 0.001"}}, "", "area.lane_spacing: 0.001 m makes 239950 lanes"},
       {"an area of 10^9 m", {{"[[0, 0], [400, 0], [400, 240], [0, 240]]", "[[0, 0], [1e9, 0], [1e9, 1e9], [0, 1e9]]"}}, "", "area.polygon: the area spans"},
       {"a sub-step of 1e-9 s", {{"integrator_substep: 0.02", "integrator_substep: 1e-9"}}, "", "integrator_substep: must be in [0.0001, 10] s"},
       {"a start inside the rock", {{"start: [0, 20, 0, 1.5]", "start: [150, 28, 0, 1.5]"}}, "", "fleet[0].start: inside obstacles[0]"},

@@ -358,6 +358,36 @@ TEST(Projection, QueriesDoNotAllocate) {
 
 // --- Lawn-mower ---------------------------------------------------------------
 
+// The lanes do not depend on the last centimetre (issue 15, point 4): the
+// default 400 m x 240 m area at 40 m spacing has 6 lanes, rotated by 30
+// degrees with its corners written to the millimetre, or 1 cm taller; 5 cm
+// more than a whole number of spacings is one lane more.
+TEST(Lawnmower, LanesDoNotDependOnTheLastCentimetre) {
+  const auto lanes = [](const std::vector<Vec2>& poly, double heading) {
+    g::LawnmowerSpec spec;
+    spec.polygon = poly;
+    spec.heading = heading;
+    spec.spacing = 40;
+    return g::plan_lawnmower(spec).lanes;
+  };
+  const std::vector<Vec2> area{{0, 0}, {400, 0}, {400, 240}, {0, 240}};
+  const auto base = lanes(area, 0);
+  ASSERT_EQ(base.size(), 6u);
+  const double a = 30 * M_PI / 180;
+  std::vector<Vec2> rotated;
+  for (const Vec2& p : area) {
+    const Vec2 q(p.x() * std::cos(a) - p.y() * std::sin(a), p.x() * std::sin(a) + p.y() * std::cos(a));
+    rotated.emplace_back(std::round(q.x() * 1000) / 1000, std::round(q.y() * 1000) / 1000);  // as a file has them
+  }
+  const auto turned = lanes(rotated, a);
+  ASSERT_EQ(turned.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(turned[i].offset - turned[0].offset, base[i].offset - base[0].offset, 1e-3);
+  EXPECT_EQ(lanes({{0, 0}, {400, 0}, {400, 240.01}, {0, 240.01}}, 0).size(), 6u);
+  EXPECT_EQ(lanes({{0, 0}, {400, 0}, {400, 240.06}, {0, 240.06}}, 0).size(), 7u);
+  EXPECT_EQ(g::lane_count(240.0 + g::kLaneWidthTolerance, 40), 6u);
+  EXPECT_EQ(g::lane_count(1.0, 40), 1u);
+}
+
 TEST(Lawnmower, UTurnReachesTheNextLaneExactly) {
   const double threshold = bulb_threshold();
   record("u_turn_bulb_threshold_spacing_m", threshold);
