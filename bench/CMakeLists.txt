@@ -20,4 +20,4 @@ target_link_libraries(shoal_mission_bench PRIVATE shoal_sim)
 # point 7): the share that covers the area with every bound held, with a 95 %
 # Wilson interval, the failure kinds, a reproducing command per failing seed.
 add_executable(shoal_family_bench family_bench.cpp)
-target_link_libraries(shoal_family_bench PRIVATE shoal_sim CLI11::CLI11 fmt::fmt)
+target_link_libraries(shoal_family_bench PRIVATE shoal_sim shoal_report CLI11::CLI11 fmt::fmt)

@@ -23,6 +23,7 @@
 #include "scenario/family.h"
 #include "scenario/scenario_io.h"
 #include "sim/mission.h"
+#include "sim/mission_coverage.h"
 #include "sim/mission_output.h"
 #include "sim/mission_setup.h"
 
@@ -153,7 +154,7 @@ int main(int argc, char** argv) {
     const scenario::Scenario s = scenario::plausible_scenario(seed, {}, &draw);
     const sim::MissionResult r = sim::run_mission(sim::mission_setup(s));
     sim_seconds += r.simulated_seconds;
-    const std::vector<sim::Failure> f = sim::mission_failures(r, s.min_separation);
+    const std::vector<sim::Failure> f = sim::mission_verdict(s, r);
     const bool ok = f.empty();
     met += ok;
     auto count = [ok](Tally& t) {

@@ -116,7 +116,7 @@ void run_command(const RunOptions& o) {
   const report::FigureInput fig = figure_input(s, r);
   const double covered = sim::mission_coverage(s, r);
 
-  const std::vector<sim::Failure> failures = sim::mission_failures(r, s.min_separation, covered, s.min_coverage);
+  const std::vector<sim::Failure> failures = sim::mission_verdict(s, r);
   const fs::path out = folder.target();
   nlohmann::ordered_json extra = {{"scenario", s.name},
                                   {"seed", s.seed},

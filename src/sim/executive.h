@@ -97,7 +97,6 @@ struct Auv {
   int obstacle = -1;                       // the obstacle being bypassed
   std::vector<std::uint8_t> passed;        // obstacles already bypassed
   bool right_side = false;                 // a follower's commanded formation side
-  bool formation_right = false;            // a follower: side of the last formation made (MFL / MFR received)
   int lane = 0;                            // lane of the lawn-mower (leader), or the border count (follower)
   bool in_contact = true;
   double wait_since = -1;

@@ -144,7 +144,6 @@ void Executive::take_command(Auv& a, const mission::Message& msg, double t) {
   const Mode before = a.mode();
   if (fire(a, e, t, fmt::format("message #{} from {}", msg.seq, r_.names[msg.from]))) {
     a.right_side = e == ev.MFR || e == ev.MR;
-    if (e == ev.MFL || e == ev.MFR) a.formation_right = e == ev.MFR;
     if (a.mode() == Mode::KLF || a.mode() == Mode::KRF) {
       if (before != a.mode()) a.keeper->reset();
       a.keeper->set_slot(slot_for(a.mode() == Mode::KRF));

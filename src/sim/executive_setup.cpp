@@ -250,7 +250,7 @@ MissionResult Executive::run() {
   if (r_.outcome.empty()) r_.outcome = "duration reached before the area was covered";
   // The leader's event string against its specification H.
   r_.leader_string_leaves_at = first_event_outside_language(s_.leader_spec, r_.leader_string);
-  r_.leader_string_in_spec = string_in_language(s_.leader_spec, r_.leader_string);
+  r_.leader_string_in_spec = r_.leader_string_leaves_at == -1;
   for (const Auv& a : auv_) {
     r_.final_states.push_back(
         {a.sup->state_name(), a.sup->marked(), a.sup->events_to_marked(), a.mode() == Mode::S || a.done});

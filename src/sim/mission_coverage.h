@@ -10,6 +10,7 @@
 #include "report/coverage.h"
 #include "scenario/scenario.h"
 #include "sim/mission.h"
+#include "sim/mission_output.h"
 
 namespace shoal::sim {
 
@@ -29,6 +30,13 @@ inline double mission_coverage(const scenario::Scenario& s, const MissionResult&
   std::vector<report::Polyline> tracks(r.names.size());
   for (const auto& smp : r.samples) tracks[smp.vehicle].points.push_back({smp.x.x, smp.x.y});
   return report::covered_share(area, circles, polygons, tracks, s.sensors.swath_width, 1.0);
+}
+
+// The mission's verdict against its scenario, the one `shoal run`, the
+// family bench and the tests use: every failure of mission_failures,
+// coverage against the scenario's min_coverage included.
+inline std::vector<Failure> mission_verdict(const scenario::Scenario& s, const MissionResult& r) {
+  return mission_failures(r, s.min_separation, mission_coverage(s, r), s.min_coverage);
 }
 
 }  // namespace shoal::sim

@@ -72,7 +72,7 @@ TEST(SupervisorDecides, EverySpecificationVariantFliesTheLanesWithEveryBoundHeld
       s.seed = seed;
       const MissionResult r = run_mission(mission_setup(s));
       const double covered = mission_coverage(s, r);
-      const auto failures = mission_failures(r, s.min_separation, covered, s.min_coverage);
+      const auto failures = mission_verdict(s, r);
       // Always one side: on every other lane the followers lie over the strip
       // already surveyed, so the tracks cover about 88 % (below the 95 % the
       // scenario asks): the specification's choice, reported as a failure.
@@ -214,22 +214,20 @@ TEST(ReliableLink, TwentyPercentLossAndTwoSecondsDelayStillCoverTheArea) {
     s.link.loss_rate = 0.2;
     s.link.delay = 2.0;
     const MissionResult r = run_mission(mission_setup(s));
-    for (const auto& f : mission_failures(r, s.min_separation, mission_coverage(s, r), s.min_coverage)) {
+    for (const auto& f : mission_verdict(s, r)) {
       ADD_FAILURE() << f.kind << ": " << f.reason;
     }
-    int lost = 0, resent = 0, acks = 0, duplicates = 0;
+    int lost = 0, resent = 0, acks = 0;
     for (const auto& e : r.events) {
       lost += e.note.find("lost on the link") != std::string::npos;
       resent += e.event.rfind("resend ", 0) == 0;
       acks += e.event.rfind("ack ", 0) == 0;
-      duplicates += e.note.rfind("duplicate ", 0) == 0;
     }
     // Every message is in the log: some were lost and resent, all acknowledged.
     EXPECT_GT(lost, 0);
     EXPECT_GT(resent, 0);
     EXPECT_GT(acks, 0);
     EXPECT_EQ(r.violations, 0);  // a duplicate is never fired twice
-    (void)duplicates;
   }
 }
 

@@ -23,6 +23,7 @@
 #include "scenario/family.h"
 #include "scenario/scenario_io.h"
 #include "sim/mission.h"
+#include "sim/mission_coverage.h"
 #include "sim/mission_output.h"
 #include "sim/mission_setup.h"
 
@@ -282,7 +283,7 @@ struct SeedRun {
 SeedRun run_seed(std::uint64_t seed) {
   const Scenario s = plausible_scenario(seed);
   const sim::MissionResult r = sim::run_mission(sim::mission_setup(s));
-  return {seed, r.outcome, sim::mission_failures(r, s.min_separation)};
+  return {seed, r.outcome, sim::mission_verdict(s, r)};
 }
 
 // Every run ends with an outcome and a verdict, whatever it is. The share
@@ -302,7 +303,7 @@ TEST(ScenarioFamilyMission, EverySeedRunsToAnOutcome) {
     EXPECT_GE(r.mission_time, 0) << "seed " << seed;
     EXPECT_LE(r.mission_time, s.duration + s.control_period) << "seed " << seed;
     EXPECT_EQ(r.completed, r.outcome_kind == sim::Outcome::AreaCovered) << "seed " << seed;
-    const std::vector<sim::Failure> f = sim::mission_failures(r, s.min_separation);
+    const std::vector<sim::Failure> f = sim::mission_verdict(s, r);
     for (const auto& x : f) EXPECT_FALSE(x.kind.empty() || x.reason.empty()) << "seed " << seed;
     if (f.empty()) {
       ++met;
